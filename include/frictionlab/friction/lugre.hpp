@@ -1,0 +1,104 @@
+#pragma once
+// LuGre dynamic friction, seed 001 Eqs. 3-4 (Canudas de Wit, Olsson, Åström, Lischinsky 1995):
+//
+//   g(v)  = λ [Tc + (Ts − Tc) exp(−(v / vs)²)]
+//   dz/dt = v − σ0 |v| z / g(v)
+//   F     = σ0 z + σ1 dz/dt + σ2 v
+//
+// State z [rad or m] mean bristle deflection. Tc, Ts [N m] Coulomb and static levels, vs [rad/s]
+// Stribeck velocity, σ0 [N m/rad] bristle stiffness, σ1 [N m s/rad] bristle damping, σ2
+// [N m s/rad] viscous coefficient, λ the level schedule factor (seed 001 Eqs. 14-15). Linear units
+// (m, N) work the same way.
+//
+// Steady sliding at constant v gives F = sgn(v) g(v) + σ2 v, and |z| <= max g / σ0 holds for all
+// time once it holds initially (the bristle bound).
+//
+// λ = 0 makes g = 0. The derivative (used by RK4 and CVODE) then divides by
+// g_floor = strength_floor · Ts instead, a documented regularisation (default 1e-9 · Ts) that keeps
+// dz/dt finite; `advance_exact`, which solves the linear z equation for frozen v in closed form,
+// needs no floor: with g = 0 and v ≠ 0 the bristle relaxes to z = 0 at once.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "frictionlab/core/fields.hpp"
+#include "frictionlab/friction/coulomb_viscous.hpp"
+#include "frictionlab/friction/dahl.hpp"  // ExactStep, one_minus_exp helpers
+
+namespace frictionlab::friction {
+
+struct LuGreParams {
+  double coulomb = 0.0;           // Tc [N m]
+  double stiction = 0.0;          // Ts [N m]
+  double stribeck_velocity = 1.0; // vs [rad/s]
+  double sigma0 = 1.0;            // σ0 [N m/rad]
+  double sigma1 = 0.0;            // σ1 [N m s/rad]
+  double sigma2 = 0.0;            // σ2 [N m s/rad]
+  double strength_floor = 1e-9;   // g_floor / Ts [-], only for derivative()
+
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v("coulomb", s.coulomb, Range::nonnegative(), "N m", "Coulomb level Tc");
+    v("stiction", s.stiction, Range::nonnegative(), "N m", "static level Ts");
+    v("stribeck_velocity", s.stribeck_velocity, Range::positive(), "rad/s", "Stribeck velocity vs");
+    v("sigma0", s.sigma0, Range::positive(), "N m/rad", "bristle stiffness σ0");
+    v("sigma1", s.sigma1, Range::nonnegative(), "N m s/rad", "bristle damping σ1");
+    v("sigma2", s.sigma2, Range::nonnegative(), "N m s/rad", "viscous coefficient σ2");
+    v("strength_floor", s.strength_floor, Range::closed(0.0, 1.0), "-",
+      "g floor as a fraction of Ts, guards dz/dt at level zero");
+  }
+  template <class R>
+  void relations(R& r) const {
+    r.require(stiction > 0.0 || coulomb > 0.0, "stiction", "Tc and Ts must not both be zero");
+  }
+};
+
+struct LuGreState {
+  double z = 0.0;  // bristle deflection [rad | m]
+};
+
+inline double strength(const LuGreParams& p, double v, double level = 1.0) noexcept {
+  const double r = v / p.stribeck_velocity;
+  return level * (p.coulomb + (p.stiction - p.coulomb) * std::exp(-r * r));
+}
+
+inline double z_dot(const LuGreParams& p, const LuGreState& s, double v, double level = 1.0) noexcept {
+  const double g = std::max(strength(p, v, level), p.strength_floor * std::max(p.stiction, p.coulomb));
+  return v - p.sigma0 * std::fabs(v) * s.z / g;
+}
+
+inline double force(const LuGreParams& p, const LuGreState& s, double v, double level = 1.0) noexcept {
+  return p.sigma0 * s.z + p.sigma1 * z_dot(p, s, v, level) + p.sigma2 * v;
+}
+
+// Steady-sliding force at constant v: sgn(v) g(v) + σ2 v.
+inline double steady_force(const LuGreParams& p, double v, double level = 1.0) noexcept {
+  return signum(v) * strength(p, v, level) + p.sigma2 * v;
+}
+
+// Bristle bound: |z| <= λ max(Tc, Ts) / σ0.
+inline double z_bound(const LuGreParams& p, double level = 1.0) noexcept {
+  return level * std::max(p.coulomb, p.stiction) / p.sigma0;
+}
+
+// Closed-form step of dz/dt = v − a z, a = σ0|v|/g, for v and λ frozen over h. Returns z(h) and
+// the mean force (σ0 z̄ + σ1 (z(h) − z0)/h + σ2 v) over the step.
+inline ExactStep advance_exact(const LuGreParams& p, const LuGreState& s, double v, double level,
+                               double h) noexcept {
+  if (v == 0.0) return {s.z, p.sigma0 * s.z};
+  const double g = strength(p, v, level);
+  double z_ss, x;
+  if (g > 0.0) {
+    z_ss = signum(v) * g / p.sigma0;
+    x = p.sigma0 * std::fabs(v) * h / g;
+  } else {  // no strength: the bristle releases at once
+    z_ss = 0.0;
+    x = std::numeric_limits<double>::infinity();
+  }
+  const double d0 = s.z - z_ss;
+  const double z1 = z_ss + d0 * (1.0 - one_minus_exp(x));
+  const double z_mean = z_ss + d0 * one_minus_exp_over_x(x);
+  return {z1, p.sigma0 * z_mean + p.sigma1 * (z1 - s.z) / h + p.sigma2 * v};
+}
+
+}  // namespace frictionlab::friction
