@@ -39,9 +39,9 @@ target_include_directories(frictionlab PUBLIC
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(frictionlab
-  PUBLIC Eigen3::Eigen
+  PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
   PRIVATE SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared
-          SUNDIALS::sunmatrixdense_shared Ceres::ceres yaml-cpp fmt::fmt nlohmann_json::nlohmann_json
+          SUNDIALS::sunmatrixdense_shared Ceres::ceres yaml-cpp
           $<BUILD_INTERFACE:frictionlab_warnings>)
 target_compile_definitions(frictionlab PRIVATE
   FRICTIONLAB_GNUPLOT="gnuplot"

@@ -1,0 +1,98 @@
+#pragma once
+// A study is data: a list of cases (a built-in scenario plus overrides), and a report function
+// that turns the cases' metrics and traces into tables (ours beside the paper's) and figures.
+// The runner executes cases independently; the report is built from their results alone.
+//
+// `frictionlab reproduce [STUDY...]` writes to the output folder:
+//   <study>/report.md        tables and figures
+//   <study>/results.json     every case: study, case, labels, metrics, parameters used
+//   <study>/*.png, *.svg     figures;  <study>/traces/<case>.csv with --traces
+// and prints each table on stdout. A case that fails (diverges) is reported as failed, the
+// others still run, and the exit status is 1.
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "frictionlab/report/plot.hpp"
+#include "frictionlab/scenario/scenario.hpp"
+
+namespace frictionlab::study {
+
+struct Case {
+  std::string id;  // unique within the study, path-safe: "loaded_0.3Hz_kf2_trial1"
+  std::vector<std::pair<std::string, std::string>> labels;  // stable keys: condition, frequency, compensator, trial
+  std::string scenario;                 // built-in scenario name or file path
+  std::vector<std::string> overrides;   // "a.b.c=value", applied in order
+  bool keep_trace = false;              // the report needs this case's trace (figures)
+};
+
+struct CaseResult {
+  Case spec;
+  scenario::Outcome outcome;   // trace emptied unless spec.keep_trace or --traces
+  nlohmann::json parameters;   // every parameter used
+  double metric(const std::string& name) const;  // NaN when absent
+  bool ok() const { return outcome.run.ok; }
+};
+
+struct Options {
+  std::filesystem::path out = "out";
+  bool quick = false;    // reduced durations for CI (each study decides how)
+  bool traces = false;   // write every case's trace CSV
+  bool quiet = false;    // no progress on stderr
+  int jobs = 1;
+};
+
+// A table printed on stdout and written to the report.
+struct Table {
+  std::string title;
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  std::string note;  // printed under the table
+};
+
+class ReportBuilder {
+ public:
+  explicit ReportBuilder(std::filesystem::path dir, bool print_tables = true);
+  void markdown(const std::string& text);                 // a paragraph or heading
+  void table(const Table& t);                             // Markdown + stdout
+  void figure(const std::string& stem, const report::Figure& f, const std::string& caption);
+  nlohmann::json& json() { return extra_; }               // study-level extras for results.json
+  const std::filesystem::path& dir() const { return dir_; }
+  std::string markdown_text() const { return md_; }
+
+ private:
+  std::filesystem::path dir_;
+  bool print_;
+  std::string md_;
+  nlohmann::json extra_ = nlohmann::json::object();
+};
+
+struct Study {
+  std::string name;     // command-line name, e.g. "ekbf-sim"
+  std::string title;
+  std::string summary;  // one line for `frictionlab list`
+  std::function<std::vector<Case>(const Options&)> cases;
+  std::function<void(const std::vector<CaseResult>&, ReportBuilder&)> report;
+};
+
+void register_study(Study s);
+const std::vector<Study>& studies();
+const Study* find_study(const std::string& name);
+
+// Runs cases (in order of the list; results in the same order) and builds the report.
+// Returns 0 when every case ran, 1 when any failed. Throws InvalidParameter for bad input.
+int reproduce(const std::vector<std::string>& names, const Options& options);
+
+// Helpers for report tables.
+std::string fmt_sci(double x, int digits = 3);          // 8.72e-04
+std::string fmt_fixed(double x, int decimals = 2);      // 12.34
+std::string fmt_percent(double x, int decimals = 2);    // +3.07 %
+double percent_change(double from, double to);          // 100 (to - from) / |from|
+
+}  // namespace frictionlab::study

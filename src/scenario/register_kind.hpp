@@ -1,0 +1,197 @@
+#pragma once
+// Private to the library: turning a Config's field list into YAML parsing, validation and JSON.
+//
+//   scenario::register_kind<MyConfig>("my_kind", "what it simulates",
+//       [](const MyConfig& c, const scenario::RunOptions& o) { ...; return outcome; });
+//
+// MyConfig is any Described struct (core/fields.hpp). Supported field types: double, int, bool,
+// std::uint64_t, std::string, std::vector<double>, named enums, and nested Described structs.
+#include <yaml-cpp/yaml.h>
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <set>
+#include <string>
+#include <string_view>
+#include <type_traits>
+#include <vector>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "frictionlab/core/error.hpp"
+#include "frictionlab/core/fields.hpp"
+#include "frictionlab/core/validate.hpp"
+#include "frictionlab/scenario/scenario.hpp"
+
+namespace frictionlab::scenario::detail {
+
+// Where each value came from: dotted path -> "file:line" or "--set path=value".
+class Origins : public Locator {
+ public:
+  std::string source;
+  std::map<std::string, std::string, std::less<>> overridden;  // path -> "--set ..."
+  std::map<std::string, int, std::less<>> lines;               // path -> 1-based line in source
+  std::string where(std::string_view path) const override;
+};
+
+[[noreturn]] void fail_at(const Origins& o, const std::string& path, const std::string& message);
+
+double parse_double(const YAML::Node& n, const Origins& o, const std::string& path);
+long long parse_integer(const YAML::Node& n, const Origins& o, const std::string& path);
+bool parse_bool(const YAML::Node& n, const Origins& o, const std::string& path);
+std::string parse_string(const YAML::Node& n, const Origins& o, const std::string& path);
+void check_known_keys(const YAML::Node& map, const std::set<std::string, std::less<>>& known, const Origins& o,
+                      const std::string& path);
+void record_line(const YAML::Node& n, Origins& o, const std::string& path);
+
+std::string join_path(const std::string& prefix, std::string_view name);
+
+class YamlReader {
+ public:
+  YamlReader(const YAML::Node& node, Origins& origins, std::string prefix)
+      : node_(node), o_(origins), prefix_(std::move(prefix)) {}
+
+  template <class T>
+  void operator()(std::string_view name, T& x, Range r, std::string_view, std::string_view) {
+    known_.emplace(name);
+    const YAML::Node n = child(name);
+    if (!n) return;
+    const std::string path = join_path(prefix_, name);
+    if constexpr (std::is_same_v<T, double>) {
+      x = parse_double(n, o_, path);
+    } else {
+      static_assert(std::is_same_v<T, int>, "numeric fields with a Range are double or int");
+      const long long v = parse_integer(n, o_, path);
+      if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max())
+        fail_at(o_, path, fmt::format("must be {}, got {}", r.describe(), v));
+      x = static_cast<int>(v);
+    }
+  }
+
+  template <class T>
+  void operator()(std::string_view name, T& x, std::string_view) {
+    known_.emplace(name);
+    const YAML::Node n = child(name);
+    if (!n) return;
+    const std::string path = join_path(prefix_, name);
+    if constexpr (Described<T>) {
+      if (!n.IsMap()) fail_at(o_, path, "must be a mapping of fields");
+      YamlReader inner(n, o_, path);
+      T::fields(x, inner);
+      inner.finish();
+    } else if constexpr (NamedEnum<T>) {
+      const std::string s = parse_string(n, o_, path);
+      if (!enum_from_name(s, x))
+        fail_at(o_, path, fmt::format("must be one of {}, got '{}'", enum_choices<T>(), s));
+    } else if constexpr (std::is_same_v<T, bool>) {
+      x = parse_bool(n, o_, path);
+    } else if constexpr (std::is_same_v<T, std::uint64_t>) {
+      const long long v = parse_integer(n, o_, path);
+      if (v < 0) fail_at(o_, path, fmt::format("must be a non-negative integer, got {}", v));
+      x = static_cast<std::uint64_t>(v);
+    } else if constexpr (std::is_same_v<T, std::string>) {
+      x = parse_string(n, o_, path);
+    } else if constexpr (std::is_same_v<T, std::vector<double>>) {
+      if (!n.IsSequence()) fail_at(o_, path, "must be a list of numbers, e.g. [1, 2, 3]");
+      x.clear();
+      for (std::size_t i = 0; i < n.size(); ++i) x.push_back(parse_double(n[i], o_, fmt::format("{}[{}]", path, i)));
+    } else {
+      static_assert(sizeof(T) == 0, "unsupported field type");
+    }
+  }
+
+  void finish() const { check_known_keys(node_, known_, o_, prefix_); }
+  void allow(std::string_view key) { known_.emplace(key); }
+
+ private:
+  YAML::Node child(std::string_view name) {
+    if (!node_.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+    const YAML::Node n = node_[std::string(name)];
+    if (n) record_line(n, o_, join_path(prefix_, name));
+    return n.IsDefined() && !n.IsNull() ? n : YAML::Node(YAML::NodeType::Undefined);
+  }
+  YAML::Node node_;
+  Origins& o_;
+  std::string prefix_;
+  std::set<std::string, std::less<>> known_;
+};
+
+class JsonWriter {
+ public:
+  explicit JsonWriter(nlohmann::json& j) : j_(j) {}
+  template <class T>
+  void operator()(std::string_view name, const T& x, Range, std::string_view, std::string_view) {
+    put(name, x);
+  }
+  template <class T>
+  void operator()(std::string_view name, const T& x, std::string_view) {
+    if constexpr (Described<T>) {
+      nlohmann::json inner = nlohmann::json::object();
+      JsonWriter w(inner);
+      T::fields(x, w);
+      j_[std::string(name)] = std::move(inner);
+    } else if constexpr (NamedEnum<T>) {
+      j_[std::string(name)] = std::string(enum_name(x));
+    } else {
+      put(name, x);
+    }
+  }
+
+ private:
+  template <class T>
+  void put(std::string_view name, const T& x) {
+    if constexpr (std::is_same_v<T, double>) {
+      // JSON has no infinity: write the YAML spelling so the value can be read back.
+      if (std::isinf(x)) j_[std::string(name)] = x > 0 ? ".inf" : "-.inf";
+      else j_[std::string(name)] = x;
+    } else {
+      j_[std::string(name)] = x;
+    }
+  }
+  nlohmann::json& j_;
+};
+
+template <Described T>
+nlohmann::json to_json(const T& x) {
+  nlohmann::json j = nlohmann::json::object();
+  JsonWriter w(j);
+  T::fields(x, w);
+  return j;
+}
+
+// Fills `config` from the document's top-level map (every key but `kind`) and validates it.
+template <Described Config>
+void read_config(const YAML::Node& doc, Origins& origins, Config& config) {
+  YamlReader reader(doc, origins, "");
+  reader.allow("kind");  // the selector, not a field of Config
+  Config::fields(config, reader);
+  reader.finish();
+  validate(config, "", &origins);
+}
+
+}  // namespace frictionlab::scenario::detail
+
+namespace frictionlab::scenario {
+
+template <Described Config>
+void register_kind(std::string name, std::string description,
+                   std::function<Outcome(const Config&, const RunOptions&)> run) {
+  detail::KindEntry e;
+  e.name = name;
+  e.description = std::move(description);
+  e.load = [run](const void* node, const void* context) {
+    const auto& doc = *static_cast<const YAML::Node*>(node);
+    auto& origins = *const_cast<detail::Origins*>(static_cast<const detail::Origins*>(context));
+    Config config{};
+    detail::read_config(doc, origins, config);
+    nlohmann::json params = detail::to_json(config);
+    std::function<Outcome(const RunOptions&)> go = [run, config](const RunOptions& o) { return run(config, o); };
+    return std::make_pair(std::move(params), std::move(go));
+  };
+  e.defaults = [] { return detail::to_json(Config{}); };
+  detail::add_kind(std::move(e));
+}
+
+}  // namespace frictionlab::scenario

@@ -1,0 +1,6 @@
+#pragma once
+// Registration functions of the built-in scenario kinds and studies (see builtin.cpp).
+namespace frictionlab::study {
+void register_builtin();
+void register_core_kinds();
+}  // namespace frictionlab::study
