@@ -3,4 +3,5 @@
 namespace frictionlab::study {
 void register_builtin();
 void register_core_kinds();
+void register_seed001();  // src/study/seed001_kinds.cpp: ekbf_rig, ekbf_sim, ekbf-rig, ekbf-sim
 }  // namespace frictionlab::study

@@ -1,0 +1,78 @@
+#pragma once
+// Dahl friction compensator after Walrath, seed 001 Sec. 2.2.2, Eq. 6:
+//
+//   τ dT̂_f/dt + T̂_f = sgn(ω) Tc
+//
+// advanced exactly over each period for ω held (friction/dahl.hpp, the one Dahl model). The
+// velocity is the reference velocity dθ_d/dt by default: on a 1000-count encoder the differenced
+// velocity is zero for long stretches at low speed, so sgn of it is not the direction of motion
+// (velocity_source: measured uses the loop's velocity estimate instead). Tc [N m], τ [s]; the
+// paper tunes τ per condition and frequency (unloaded 1/24, 1/16, 1/36 s; loaded 1/10, 1/20,
+// 1/40 s at 0.1, 0.3, 1.0 Hz) and uses the identified Tc of each condition.
+#include <array>
+#include <string_view>
+#include <utility>
+
+#include "frictionlab/core/fields.hpp"
+#include "frictionlab/core/status.hpp"
+#include "frictionlab/core/validate.hpp"
+#include "frictionlab/estimate/sample.hpp"
+#include "frictionlab/friction/dahl.hpp"
+
+namespace frictionlab::control {
+
+enum class VelocitySource { kReference, kMeasured };
+
+}  // namespace frictionlab::control
+
+template <>
+struct frictionlab::EnumNames<frictionlab::control::VelocitySource> {
+  using S = frictionlab::control::VelocitySource;
+  static constexpr std::array<std::pair<S, std::string_view>, 2> values{
+      {{S::kReference, "reference"}, {S::kMeasured, "measured"}}};
+};
+
+namespace frictionlab::control {
+
+struct DahlCompensatorParams {
+  friction::DahlParams dahl{0.128, 1.0 / 16.0};
+  VelocitySource velocity_source = VelocitySource::kReference;
+
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v("dahl", s.dahl, "Coulomb level Tc and time constant τ");
+    v("velocity_source", s.velocity_source, "reference | measured: the ω in sgn(ω)");
+  }
+};
+
+class DahlCompensator {
+ public:
+  static constexpr std::array<estimate::SignalName, 0> signal_names{};
+
+  explicit DahlCompensator(const DahlCompensatorParams& p) : p_(p) { validate(p_, "compensator.dahl"); }
+
+  Status step(const estimate::Sample& s, double period, double& friction_estimate) noexcept {
+    if (!(period > 0.0)) return Status::kInvalidInput;
+    const double w = p_.velocity_source == VelocitySource::kReference ? s.ref_velocity : s.velocity;
+    state_.force = friction::advance_exact(p_.dahl, state_, w, 1.0, period).state;
+    friction_estimate = state_.force;
+    return Status::kOk;
+  }
+  void signal_values(double*) const noexcept {}
+
+ private:
+  DahlCompensatorParams p_;
+  friction::DahlState state_;
+};
+
+// No compensation: T̂_f = 0 (the "PID" baseline and the no-friction case).
+struct NoCompensation {
+  static constexpr std::array<estimate::SignalName, 0> signal_names{};
+  Status step(const estimate::Sample&, double, double& friction_estimate) noexcept {
+    friction_estimate = 0.0;
+    return Status::kOk;
+  }
+  void signal_values(double*) const noexcept {}
+};
+
+}  // namespace frictionlab::control

@@ -1,0 +1,58 @@
+#pragma once
+// Mechanical models the friction estimators are built on (the "well-known rigid-body dynamics"
+// of seed 001 Sec. 2.1), written as linear systems with the friction torque T_f as an extra
+// input that opposes motion:  d/dt x_m = A x_m + B U_in + F T_f.
+//
+//   RigidBody (Eqs. 1, 8): x_m = [θ, ω],  J dω/dt = U_in − B ω − T_f.   Measured: θ.
+//   TwoBody (Eqs. 10-13): x_m = [θm, ωm, θl, ωl],  friction at the load, measured: θl.
+//
+// Layout: angles at even rows, velocities at odd rows (the estimators rely on it).
+// J [kg m²], B, bm, bk [N m s/rad], k [N m/rad].
+#include "frictionlab/estimate/kalman.hpp"
+
+namespace frictionlab::estimate {
+
+struct RigidBody {
+  static constexpr int kStates = 2;
+  static constexpr int kAngle = 0;     // measured angle row
+  static constexpr int kVelocity = 1;  // velocity of the friction contact
+  double inertia = 1.0;  // J
+  double damping = 0.0;  // B
+
+  Matrix<2, 2> a() const noexcept {
+    Matrix<2, 2> m;
+    m << 0.0, 1.0, 0.0, -damping / inertia;
+    return m;
+  }
+  Matrix<2, 1> b() const noexcept { return Matrix<2, 1>(0.0, 1.0 / inertia); }
+  Matrix<2, 1> friction_column() const noexcept { return Matrix<2, 1>(0.0, -1.0 / inertia); }
+  Vector<2> at_rest(double angle) const noexcept { return Vector<2>(angle, 0.0); }
+  double total_inertia() const noexcept { return inertia; }
+};
+
+struct TwoBody {
+  static constexpr int kStates = 4;
+  static constexpr int kAngle = 2;
+  static constexpr int kVelocity = 3;
+  double motor_inertia = 1.0;   // Jm
+  double load_inertia = 1.0;    // Jl
+  double motor_damping = 0.0;   // bm
+  double mesh_damping = 0.0;    // bk
+  double mesh_stiffness = 1.0;  // k
+
+  Matrix<4, 4> a() const noexcept {
+    const double jm = motor_inertia, jl = load_inertia, k = mesh_stiffness, bk = mesh_damping;
+    Matrix<4, 4> m;
+    m << 0.0, 1.0, 0.0, 0.0,                                    //
+        -k / jm, -(motor_damping + bk) / jm, k / jm, bk / jm,  //
+        0.0, 0.0, 0.0, 1.0,                                     //
+        k / jl, bk / jl, -k / jl, -bk / jl;
+    return m;
+  }
+  Matrix<4, 1> b() const noexcept { return Matrix<4, 1>(0.0, 1.0 / motor_inertia, 0.0, 0.0); }
+  Matrix<4, 1> friction_column() const noexcept { return Matrix<4, 1>(0.0, 0.0, 0.0, -1.0 / load_inertia); }
+  Vector<4> at_rest(double angle) const noexcept { return Vector<4>(angle, 0.0, angle, 0.0); }
+  double total_inertia() const noexcept { return motor_inertia + load_inertia; }
+};
+
+}  // namespace frictionlab::estimate
