@@ -27,10 +27,17 @@ find_package(nlohmann_json 3 REQUIRED)
 # Warnings for our own targets only.
 add_library(frictionlab_warnings INTERFACE)
 target_compile_options(frictionlab_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
-                       -Wno-deprecated-declarations $<$<BOOL:${FRICTIONLAB_WERROR}>:-Werror>)
+                       -Wno-deprecated-declarations -Wno-missing-field-initializers $<$<BOOL:${FRICTIONLAB_WERROR}>:-Werror>)
 
 file(GLOB_RECURSE FRICTIONLAB_SOURCES CONFIGURE_DEPENDS src/*.cpp)
-add_library(frictionlab ${FRICTIONLAB_SOURCES})
+file(GLOB FRICTIONLAB_SCENARIO_FILES CONFIGURE_DEPENDS scenarios/*.yaml)
+set(FRICTIONLAB_EMBEDDED ${PROJECT_BINARY_DIR}/generated/embedded_scenarios.cpp)
+add_custom_command(OUTPUT ${FRICTIONLAB_EMBEDDED}
+  COMMAND ${CMAKE_COMMAND} -DSCENARIO_DIR=${PROJECT_SOURCE_DIR}/scenarios -DOUTPUT=${FRICTIONLAB_EMBEDDED}
+          -P ${PROJECT_SOURCE_DIR}/cmake/embed_scenarios.cmake
+  DEPENDS ${FRICTIONLAB_SCENARIO_FILES} ${PROJECT_SOURCE_DIR}/cmake/embed_scenarios.cmake
+  COMMENT "Embedding built-in scenario files")
+add_library(frictionlab ${FRICTIONLAB_SOURCES} ${FRICTIONLAB_EMBEDDED})
 add_library(frictionlab::frictionlab ALIAS frictionlab)
 target_compile_features(frictionlab PUBLIC cxx_std_20)
 set_target_properties(frictionlab PROPERTIES POSITION_INDEPENDENT_CODE ON)
@@ -38,6 +45,7 @@ target_include_directories(frictionlab PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_include_directories(frictionlab PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(frictionlab
   PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
   PRIVATE SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared

@@ -1,6 +1,122 @@
+// frictionlab command line: run a scenario, list built-ins, reproduce studies.
+// Exit status: 0 success, 1 a run failed (e.g. diverged), 2 bad input.
 #include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <iostream>
+#include <thread>
+
+#include "frictionlab/core/error.hpp"
+#include "frictionlab/core/files.hpp"
+#include "frictionlab/scenario/scenario.hpp"
+#include "frictionlab/study/study.hpp"
+#include "frictionlab/version.hpp"
+
+namespace fs = std::filesystem;
+using namespace frictionlab;
+
+namespace {
+
+int run_scenario(const std::string& file, const std::vector<std::string>& sets, const fs::path& out, bool quiet) {
+  scenario::Scenario s = scenario::load(file, sets);  // throws InvalidParameter: nothing written yet
+  if (!quiet) std::cerr << fmt::format("running {} ({})\n", s.source, s.kind);
+  scenario::Outcome o = s.run(scenario::RunOptions{});
+  fs::create_directories(out);
+  o.trace.write_csv((out / "trace.csv").string());
+  nlohmann::json j;
+  j["scenario"] = s.source;
+  j["kind"] = s.kind;
+  j["overrides"] = sets;
+  j["version"] = kVersion;
+  if (s.parameters.contains("loop") && s.parameters["loop"].contains("seed")) j["seed"] = s.parameters["loop"]["seed"];
+  j["ok"] = o.run.ok;
+  if (!o.run.ok) {
+    j["message"] = o.run.message;
+    j["failure_time_s"] = o.run.failure_time;
+  }
+  j["samples"] = o.run.samples;
+  nlohmann::json m = nlohmann::json::object();
+  for (const auto& [k, v] : o.metrics) m[k] = std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+  j["metrics"] = m;
+  j["parameters"] = s.parameters;
+  write_file_atomic(out / "summary.json", j.dump(2) + "\n");
+  if (o.run.ok) {
+    for (const auto& [stem, fig] : o.figures) {
+      if (report::gnuplot_available()) report::render(fig, out / stem);
+      else std::cerr << "warning: gnuplot not found; figure " << stem << " skipped\n";
+    }
+  }
+  for (const auto& [k, v] : o.metrics) std::cout << fmt::format("{:<32} {}\n", k, v);
+  std::cout << "wrote " << (out / "trace.csv").string() << ", " << (out / "summary.json").string() << "\n";
+  if (!o.run.ok) {
+    std::cerr << "error: run failed: " << o.run.message << "\n";
+    return 1;
+  }
+  return 0;
+}
+
+int list_all() {
+  std::cout << "Studies (frictionlab reproduce NAME):\n";
+  for (const auto& s : study::studies()) std::cout << fmt::format("  {:<20} {}\n", s.name, s.summary);
+  std::cout << "\nBuilt-in scenarios (frictionlab run NAME):\n";
+  for (const auto& [name, description] : scenario::builtin_scenarios())
+    std::cout << fmt::format("  {:<36} {}\n", name, description);
+  std::cout << "\nScenario kinds:\n";
+  for (const auto& [name, description] : scenario::kinds()) std::cout << fmt::format("  {:<20} {}\n", name, description);
+  return 0;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
-  CLI::App app{"frictionlab"};
-  CLI11_PARSE(app, argc, argv);
+  CLI::App app{fmt::format("frictionlab {}: friction identification, estimation, compensation and contouring control",
+                           kVersion)};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string(kVersion));
+
+  auto* run = app.add_subcommand("run", "run one scenario file (or built-in scenario)");
+  std::string scenario_file;
+  std::vector<std::string> sets;
+  std::string run_out = "out/run";
+  bool quiet = false;
+  run->add_option("SCENARIO", scenario_file, "scenario YAML file or built-in name")->required();
+  run->add_option("--set", sets, "override a field: a.b.c=value (repeatable)");
+  run->add_option("--out", run_out, "output folder")->capture_default_str();
+  run->add_flag("--quiet", quiet, "no progress messages");
+
+  auto* list = app.add_subcommand("list", "list built-in studies, scenarios and scenario kinds");
+
+  auto* repro = app.add_subcommand("reproduce", "reproduce studies (all when none is named)");
+  std::vector<std::string> names;
+  study::Options opts;
+  std::string repro_out = "out/reproduce";
+  opts.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  repro->add_option("STUDY", names, "studies to run");
+  repro->add_option("--out", repro_out, "output folder")->capture_default_str();
+  repro->add_option("--jobs", opts.jobs, "cases run concurrently (default: all cores)");
+  repro->add_flag("--quick", opts.quick, "reduced durations (a smoke test of the machinery)");
+  repro->add_flag("--traces", opts.traces, "write every case's trace CSV");
+  repro->add_flag("--quiet", opts.quiet, "no progress on stderr");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  try {
+    if (*run) return run_scenario(scenario_file, sets, run_out, quiet);
+    if (*list) return list_all();
+    if (*repro) {
+      opts.out = repro_out;
+      return study::reproduce(names, opts);
+    }
+  } catch (const InvalidParameter& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
   return 0;
 }

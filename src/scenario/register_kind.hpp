@@ -108,7 +108,8 @@ class YamlReader {
  private:
   YAML::Node child(std::string_view name) {
     if (!node_.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
-    const YAML::Node n = node_[std::string(name)];
+    const YAML::Node& map = node_;  // const access: never inserts the key
+    const YAML::Node n = map[std::string(name)];
     if (n) record_line(n, o_, join_path(prefix_, name));
     return n.IsDefined() && !n.IsNull() ? n : YAML::Node(YAML::NodeType::Undefined);
   }

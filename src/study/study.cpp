@@ -1,0 +1,235 @@
+#include "frictionlab/study/study.hpp"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <mutex>
+#include <thread>
+
+#include <fmt/format.h>
+
+#include "frictionlab/core/error.hpp"
+#include "frictionlab/core/files.hpp"
+#include "frictionlab/version.hpp"
+#include "study/builtin.hpp"
+
+namespace frictionlab::study {
+namespace {
+
+std::vector<Study>& registry() {
+  static std::vector<Study> s;
+  return s;
+}
+
+std::string markdown_table(const Table& t) {
+  std::string s = fmt::format("**{}**\n\n| {} |\n|", t.title, fmt::join(t.header, " | "));
+  for (std::size_t i = 0; i < t.header.size(); ++i) s += "---|";
+  s += "\n";
+  for (const auto& r : t.rows) s += fmt::format("| {} |\n", fmt::join(r, " | "));
+  if (!t.note.empty()) s += "\n" + t.note + "\n";
+  return s + "\n";
+}
+
+std::string text_table(const Table& t) {
+  std::vector<std::size_t> w(t.header.size(), 0);
+  for (std::size_t c = 0; c < t.header.size(); ++c) w[c] = t.header[c].size();
+  for (const auto& r : t.rows)
+    for (std::size_t c = 0; c < r.size() && c < w.size(); ++c) w[c] = std::max(w[c], r[c].size());
+  auto line = [&](const std::vector<std::string>& cells) {
+    std::string s;
+    for (std::size_t c = 0; c < w.size(); ++c)
+      s += fmt::format("{}{:<{}}", c ? "  " : "", c < cells.size() ? cells[c] : "", w[c]);
+    return s + "\n";
+  };
+  std::string s = t.title + "\n" + line(t.header);
+  std::size_t total = 0;
+  for (auto x : w) total += x + 2;
+  s += std::string(total > 2 ? total - 2 : 0, '-') + "\n";
+  for (const auto& r : t.rows) s += line(r);
+  if (!t.note.empty()) s += t.note + "\n";
+  return s + "\n";
+}
+
+nlohmann::json metrics_json(const scenario::Outcome& o) {
+  nlohmann::json m = nlohmann::json::object();
+  for (const auto& [k, v] : o.metrics) m[k] = std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+  return m;
+}
+
+}  // namespace
+
+double CaseResult::metric(const std::string& name) const {
+  for (const auto& [k, v] : outcome.metrics)
+    if (k == name) return v;
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+ReportBuilder::ReportBuilder(std::filesystem::path dir, bool print_tables) : dir_(std::move(dir)), print_(print_tables) {}
+
+void ReportBuilder::markdown(const std::string& text) { md_ += text + "\n\n"; }
+
+void ReportBuilder::table(const Table& t) {
+  md_ += markdown_table(t);
+  if (print_) std::cout << text_table(t) << std::flush;
+}
+
+void ReportBuilder::figure(const std::string& stem, const report::Figure& f, const std::string& caption) {
+  if (!report::gnuplot_available()) {
+    md_ += fmt::format("*Figure {} not drawn: gnuplot is not installed.*\n\n", stem);
+    std::cerr << "warning: gnuplot not found; figure " << stem << " skipped\n";
+    return;
+  }
+  report::render(f, dir_ / stem);
+  md_ += fmt::format("![{}]({}.svg)\n\n*{}*\n\n", f.title, stem, caption);
+}
+
+void register_study(Study s) {
+  for (const auto& e : registry())
+    if (e.name == s.name) throw std::logic_error("study registered twice: " + s.name);
+  registry().push_back(std::move(s));
+}
+
+const std::vector<Study>& studies() {
+  register_builtin();
+  return registry();
+}
+
+const Study* find_study(const std::string& name) {
+  for (const auto& s : studies())
+    if (s.name == name) return &s;
+  return nullptr;
+}
+
+std::string fmt_sci(double x, int digits) {
+  if (!std::isfinite(x)) return "—";
+  return fmt::format("{:.{}e}", x, digits - 1);
+}
+std::string fmt_fixed(double x, int decimals) {
+  if (!std::isfinite(x)) return "—";
+  return fmt::format("{:.{}f}", x, decimals);
+}
+std::string fmt_percent(double x, int decimals) {
+  if (!std::isfinite(x)) return "—";
+  return fmt::format("{:+.{}f} %", x, decimals);
+}
+double percent_change(double from, double to) { return 100.0 * (to - from) / std::fabs(from); }
+
+int reproduce(const std::vector<std::string>& names, const Options& options) {
+  std::vector<const Study*> chosen;
+  if (names.empty()) {
+    for (const auto& s : studies()) chosen.push_back(&s);
+  } else {
+    for (const auto& n : names) {
+      const Study* s = find_study(n);
+      if (!s) {
+        std::string all;
+        for (const auto& e : studies()) all += (all.empty() ? "" : ", ") + e.name;
+        throw InvalidParameter(fmt::format("reproduce: no study '{}' (studies: {})", n, all));
+      }
+      chosen.push_back(s);
+    }
+  }
+  if (options.jobs < 1) throw InvalidParameter(fmt::format("--jobs must be >= 1, got {}", options.jobs));
+
+  // Load and validate every case of every chosen study before running anything.
+  struct Planned {
+    const Study* study;
+    std::vector<Case> cases;
+    std::vector<scenario::Scenario> scenarios;
+  };
+  std::vector<Planned> plan;
+  for (const Study* s : chosen) {
+    Planned p{s, s->cases(options), {}};
+    for (const auto& c : p.cases) {
+      try {
+        p.scenarios.push_back(scenario::load(c.scenario, c.overrides));
+      } catch (const InvalidParameter& e) {
+        throw InvalidParameter(fmt::format("study {}, case {}: {}", s->name, c.id, e.what()));
+      }
+    }
+    plan.push_back(std::move(p));
+  }
+
+  const bool progress = !options.quiet && ::isatty(2);
+  int status = 0;
+  for (auto& p : plan) {
+    const std::size_t n = p.cases.size();
+    std::vector<CaseResult> results(n);
+    std::atomic<std::size_t> next{0}, done{0};
+    std::mutex progress_mutex;
+    const auto t0 = std::chrono::steady_clock::now();
+    auto worker = [&] {
+      for (std::size_t i = next++; i < n; i = next++) {
+        const Case& c = p.cases[i];
+        scenario::RunOptions ro;
+        ro.keep_trace = c.keep_trace || options.traces;
+        results[i].spec = c;
+        results[i].parameters = p.scenarios[i].parameters;
+        results[i].outcome = p.scenarios[i].run(ro);
+        const std::size_t d = ++done;
+        if (progress) {
+          std::lock_guard<std::mutex> lock(progress_mutex);
+          std::fprintf(stderr, "\r[%s] %zu/%zu cases", p.study->name.c_str(), d, n);
+          std::fflush(stderr);
+        }
+      }
+    };
+    const int threads = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(options.jobs), std::max<std::size_t>(n, 1)));
+    std::vector<std::thread> pool;
+    for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+    worker();
+    for (auto& th : pool) th.join();
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (progress) std::fprintf(stderr, "\r[%s] %zu cases in %.1f s\n", p.study->name.c_str(), n, seconds);
+
+    const std::filesystem::path dir = options.out / p.study->name;
+    std::filesystem::create_directories(dir);
+    ReportBuilder rb(dir, true);
+    std::cout << "== " << p.study->title << " ==\n";
+    rb.markdown("# " + p.study->title);
+    rb.markdown(fmt::format("frictionlab {} · `frictionlab reproduce {}`{}", kVersion, p.study->name,
+                            options.quick ? " --quick (reduced durations: numbers are not the full study's)" : ""));
+    std::vector<std::string> failed;
+    for (const auto& r : results)
+      if (!r.ok()) failed.push_back(fmt::format("{}: {}", r.spec.id, r.outcome.run.message));
+    if (!failed.empty()) {
+      status = 1;
+      rb.markdown("**Failed cases:**\n\n- " + fmt::format("{}", fmt::join(failed, "\n- ")));
+      for (const auto& f : failed) std::cerr << "error: " << p.study->name << ": " << f << "\n";
+    }
+    p.study->report(results, rb);
+
+    nlohmann::json j;
+    j["study"] = p.study->name;
+    j["title"] = p.study->title;
+    j["version"] = kVersion;
+    j["quick"] = options.quick;
+    j["cases"] = nlohmann::json::array();
+    for (const auto& r : results) {
+      nlohmann::json c;
+      c["study"] = p.study->name;
+      c["case"] = r.spec.id;
+      for (const auto& [k, v] : r.spec.labels) c[k] = v;
+      c["scenario"] = r.spec.scenario;
+      c["overrides"] = r.spec.overrides;
+      c["ok"] = r.ok();
+      if (!r.ok()) c["message"] = r.outcome.run.message;
+      c["metrics"] = metrics_json(r.outcome);
+      c["parameters"] = r.parameters;
+      j["cases"].push_back(std::move(c));
+      if (options.traces && r.outcome.trace.rows() > 0)
+        r.outcome.trace.write_csv((dir / "traces" / (r.spec.id + ".csv")).string());
+    }
+    j["extra"] = rb.json();
+    write_file_atomic(dir / "results.json", j.dump(2) + "\n");
+    write_file_atomic(dir / "report.md", rb.markdown_text());
+    std::cout << "report: " << (dir / "report.md").string() << "\n\n" << std::flush;
+  }
+  return status;
+}
+
+}  // namespace frictionlab::study
