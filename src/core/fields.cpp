@@ -28,7 +28,7 @@ void throw_invalid(std::string_view path, std::string_view requirement, std::str
   if (!got.empty()) msg += fmt::format(", got {}", got);
   if (where) {
     const std::string w = where->where(path);
-    if (!w.empty()) msg += fmt::format(" ({})", w);
+    if (!w.empty()) msg = fmt::format("{}: {}", w, msg);
   }
   throw InvalidParameter(msg);
 }

@@ -13,10 +13,12 @@
 // Steady sliding at constant v gives F = sgn(v) g(v) + σ2 v, and |z| <= max g / σ0 holds for all
 // time once it holds initially (the bristle bound).
 //
-// λ = 0 makes g = 0. The derivative (used by RK4 and CVODE) then divides by
-// g_floor = strength_floor · Ts instead, a documented regularisation (default 1e-9 · Ts) that keeps
-// dz/dt finite; `advance_exact`, which solves the linear z equation for frozen v in closed form,
-// needs no floor: with g = 0 and v ≠ 0 the bristle relaxes to z = 0 at once.
+// λ → 0 makes g → 0 and the bristle rate σ0|v|/g unbounded. The derivative (used by RK4 and
+// CVODE) divides by max(g, g_floor), g_floor = strength_floor · max(Ts, Tc) (default 1e-9), a
+// documented regularisation that keeps dz/dt finite, and at g = 0 exactly takes dz/dt = 0 (the
+// quasi-static limit: z follows g/σ0 → 0). `advance_exact`, which solves the linear z equation
+// for frozen v in closed form, needs no floor: with g = 0 and v ≠ 0 the bristle relaxes to z = 0
+// at once.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -47,10 +49,6 @@ struct LuGreParams {
     v("strength_floor", s.strength_floor, Range::closed(0.0, 1.0), "-",
       "g floor as a fraction of Ts, guards dz/dt at level zero");
   }
-  template <class R>
-  void relations(R& r) const {
-    r.require(stiction > 0.0 || coulomb > 0.0, "stiction", "Tc and Ts must not both be zero");
-  }
 };
 
 struct LuGreState {
@@ -63,8 +61,9 @@ inline double strength(const LuGreParams& p, double v, double level = 1.0) noexc
 }
 
 inline double z_dot(const LuGreParams& p, const LuGreState& s, double v, double level = 1.0) noexcept {
-  const double g = std::max(strength(p, v, level), p.strength_floor * std::max(p.stiction, p.coulomb));
-  return v - p.sigma0 * std::fabs(v) * s.z / g;
+  const double g = strength(p, v, level);
+  if (g <= 0.0) return 0.0;  // no strength: the bristle carries nothing and holds z (z = 0 in practice)
+  return v - p.sigma0 * std::fabs(v) * s.z / std::max(g, p.strength_floor * std::max(p.stiction, p.coulomb));
 }
 
 inline double force(const LuGreParams& p, const LuGreState& s, double v, double level = 1.0) noexcept {

@@ -54,6 +54,13 @@ struct Model {
     v("level", s.level, "friction level schedule λ(t)");
   }
 
+  template <class R>
+  void relations(R& r) const {
+    // dz/dt divides by the strength g: a LuGre contact needs a non-zero level somewhere.
+    r.require(kind != Kind::kLuGre || lugre.stiction > 0.0 || lugre.coulomb > 0.0, "lugre.stiction",
+              "and lugre.coulomb must not both be zero");
+  }
+
   bool has_state() const noexcept { return kind == Kind::kDahl || kind == Kind::kLuGre; }
   bool is_lugre() const noexcept { return kind == Kind::kLuGre; }
 };
@@ -77,14 +84,16 @@ inline double force(const Model& m, double x, double v, double t) noexcept {
   return 0.0;
 }
 
-// Closed-form step of the internal state for v frozen over [t, t + h]; λ is taken at t + h/2.
-// Static models return their force at v (no state).
+// Closed-form step of the internal state for v frozen over [t, t + h]. λ is taken at t + h, so
+// that the new state is the one the force formula expects at the end of the step: near λ = 0 the
+// bristle rate is unbounded and a mid-step λ would leave z out of step with g(t + h), which the
+// σ1 dz/dt term then amplifies into a spurious force spike. Static models return their force.
 inline ExactStep advance_exact(const Model& m, double x, double v, double t, double h) noexcept {
-  const double level = m.level.at(t + 0.5 * h);
+  const double level = m.level.at(t + h);
   switch (m.kind) {
     case Kind::kDahl: return advance_exact(m.dahl, DahlState{x}, v, level, h);
     case Kind::kLuGre: return advance_exact(m.lugre, LuGreState{x}, v, level, h);
-    default: return {x, force(m, x, v, t + 0.5 * h)};
+    default: return {x, force(m, x, v, t + h)};
   }
 }
 

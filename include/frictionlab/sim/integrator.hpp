@@ -5,10 +5,11 @@
 //          on smooth dynamics; a stiff bristle (σ0|v|/g large, e.g. when the friction level goes
 //          to zero) makes it unstable, so it is refused for such scenarios (see sim/loop.hpp).
 //  exact   per sub-step: each contact's friction state (LuGre z, Dahl F) is advanced in closed
-//          form for the contact velocity frozen at the sub-step start, and the mechanics take an
-//          RK4 step with each friction force held at its exact mean over the sub-step. Stable at
-//          any sub-step for the friction states; first order in the sub-step (the velocity is
-//          frozen), which tests/test_convergence.cpp measures.
+//          form for the contact velocity frozen over the sub-step, and the mechanics take an RK4
+//          step with each friction force held at its exact mean over the sub-step; the frozen
+//          velocity is the mean of the start and a predicted end velocity (predictor-corrector).
+//          Stable at any sub-step for the friction states (no division by the strength g, which
+//          may be zero); tests/test_convergence.cpp measures its order against CVODE.
 //  cvode   SUNDIALS CVODE, variable-order BDF with Newton iterations and a dense difference-
 //          quotient Jacobian, restarted at every sample (the input is discontinuous there), with
 //          relative and absolute tolerances `rtol`, `atol`: the reference solver.
@@ -66,26 +67,45 @@ void rk4_step(const Plant& plant, typename Plant::StateVector& x, const typename
   x += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
 }
 
+namespace detail {
+// One sub-step with each contact's velocity frozen at v_frozen[c]: friction states in closed
+// form, mechanics by RK4 with each friction force held at its exact mean over the sub-step.
 template <class Plant>
-void exact_step(const Plant& plant, typename Plant::StateVector& x, const typename Plant::InputVector& u,
-                double t, double h) noexcept {
+typename Plant::StateVector frozen_velocity_step(const Plant& plant, const typename Plant::StateVector& x,
+                                                 const typename Plant::InputVector& u, double t, double h,
+                                                 const std::array<double, Plant::kContacts>& v_frozen) noexcept {
   plant::ContactForces<Plant::kContacts> mean_force{};
   std::array<double, static_cast<std::size_t>(Plant::kContacts)> next_state{};
   for (int c = 0; c < Plant::kContacts; ++c) {
     const auto& model = plant.contact_model(c);
     const double internal = model.has_state() ? x(plant.contact_state_index(c)) : 0.0;
-    const auto step = friction::advance_exact(model, internal, plant.contact_velocity(x, c), t, h);
+    const auto step = friction::advance_exact(model, internal, v_frozen[c], t, h);
     mean_force[c] = step.mean_force;
     next_state[c] = step.state;
   }
-  // Mechanics by RK4 with the friction forces held at their means (friction rows stay zero).
   const auto k1 = plant.mechanical_derivatives(x, u, t, mean_force);
   const auto k2 = plant.mechanical_derivatives((x + 0.5 * h * k1).eval(), u, t + 0.5 * h, mean_force);
   const auto k3 = plant.mechanical_derivatives((x + 0.5 * h * k2).eval(), u, t + 0.5 * h, mean_force);
   const auto k4 = plant.mechanical_derivatives((x + h * k3).eval(), u, t + h, mean_force);
-  x += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  typename Plant::StateVector next = x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
   for (int c = 0; c < Plant::kContacts; ++c)
-    if (plant.contact_model(c).has_state()) x(plant.contact_state_index(c)) = next_state[c];
+    if (plant.contact_model(c).has_state()) next(plant.contact_state_index(c)) = next_state[c];
+  return next;
+}
+}  // namespace detail
+
+// Predictor-corrector: a first pass with the velocities frozen at the sub-step start predicts
+// the end velocities; the step is then taken with each velocity frozen at the mean of start and
+// predicted end (second order on smooth motion, and still closed-form, hence stable at any step,
+// in the friction states).
+template <class Plant>
+void exact_step(const Plant& plant, typename Plant::StateVector& x, const typename Plant::InputVector& u,
+                double t, double h) noexcept {
+  std::array<double, static_cast<std::size_t>(Plant::kContacts)> v0{}, v_mid{};
+  for (int c = 0; c < Plant::kContacts; ++c) v0[c] = plant.contact_velocity(x, c);
+  const auto predicted = detail::frozen_velocity_step(plant, x, u, t, h, v0);
+  for (int c = 0; c < Plant::kContacts; ++c) v_mid[c] = 0.5 * (v0[c] + plant.contact_velocity(predicted, c));
+  x = detail::frozen_velocity_step(plant, x, u, t, h, v_mid);
 }
 
 // Type-erased CVODE (BDF) solver over a dense state of size n; allocates in its constructor only.

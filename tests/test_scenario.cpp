@@ -1,0 +1,87 @@
+// Scenario files: every error names file, line, key, the bad value and what is allowed.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "frictionlab/core/error.hpp"
+#include "frictionlab/scenario/scenario.hpp"
+
+using namespace frictionlab;
+
+namespace {
+
+std::string error_of(const std::string& text, const std::vector<std::string>& sets = {}) {
+  try {
+    scenario::load_text(text, "test.yaml", sets);
+  } catch (const InvalidParameter& e) {
+    return e.what();
+  }
+  return "";
+}
+
+const char* kBase = R"(kind: mass_pid
+plant:
+  inertia: 2.0
+  friction:
+    model: lugre
+    lugre: {coulomb: 1, stiction: 1.5, sigma0: 1e5}
+loop: {duration: 0.01}
+)";
+
+}  // namespace
+
+TEST(Scenario, NegativeMassNamesFileLineKeyAndValue) {
+  const std::string e = error_of("kind: mass_pid\nplant:\n  inertia: -2.0\n");
+  EXPECT_EQ(e, "test.yaml:3: plant.inertia must be > 0, got -2");
+}
+
+TEST(Scenario, TypoIsAnUnknownKeyWithTheAllowedOnes) {
+  const std::string e = error_of("kind: mass_pid\nplant:\n  inertia: 1\n  frction: {model: none}\n");
+  EXPECT_NE(e.find("test.yaml:4: unknown key 'frction' in plant"), std::string::npos) << e;
+  EXPECT_NE(e.find("friction"), std::string::npos) << e;  // the allowed keys are listed
+}
+
+TEST(Scenario, BadEnumAndTypeErrorsListWhatIsAllowed) {
+  EXPECT_NE(error_of(kBase, {"plant.friction.model=lugri"}).find("must be one of none, coulomb_viscous, stribeck, dahl, lugre, got 'lugri'"),
+            std::string::npos);
+  EXPECT_NE(error_of(kBase, {"loop.integrator.substeps=2.5"}).find("loop.integrator.substeps must be an integer, got '2.5'"),
+            std::string::npos);
+  EXPECT_NE(error_of(kBase, {"loop.duration=fast"}).find("must be a number, got 'fast'"), std::string::npos);
+  EXPECT_NE(error_of("kind: nope\n").find("kind must be one of"), std::string::npos);
+  EXPECT_NE(error_of("plant: {}\n").find("missing key 'kind'"), std::string::npos);
+  EXPECT_NE(error_of("kind: mass_pid\nplant:\n  inertia: 1\n   damping: 2\n").find("test.yaml:4:11: YAML syntax error"), std::string::npos);
+}
+
+TEST(Scenario, OverrideErrorsNameTheOverride) {
+  const std::string e = error_of(kBase, {"plant.friction.lugre.sigma0=-3"});
+  EXPECT_EQ(e, "--set plant.friction.lugre.sigma0=-3: plant.friction.lugre.sigma0 must be > 0, got -3");
+  EXPECT_NE(error_of(kBase, {"plant.inertia.x=1"}).find("'plant.inertia' is a value"), std::string::npos);
+  EXPECT_NE(error_of(kBase, {"nonsense"}).find("expected key.path=value"), std::string::npos);
+}
+
+TEST(Scenario, CrossFieldRelationsAreChecked) {
+  EXPECT_NE(error_of(kBase, {"plant.friction.lugre.coulomb=0", "plant.friction.lugre.stiction=0"})
+                .find("plant.friction.lugre.stiction and lugre.coulomb must not both be zero"),
+            std::string::npos);
+}
+
+TEST(Scenario, OverridesChangeTheParametersUsedAndDefaultsAreFilledIn) {
+  const auto s = scenario::load_text(kBase, "test.yaml", {"plant.damping=0.25", "loop.integrator.method=cvode"});
+  EXPECT_EQ(s.kind, "mass_pid");
+  EXPECT_DOUBLE_EQ(s.parameters["plant"]["damping"].get<double>(), 0.25);
+  EXPECT_EQ(s.parameters["loop"]["integrator"]["method"], "cvode");
+  EXPECT_DOUBLE_EQ(s.parameters["plant"]["friction"]["lugre"]["sigma0"].get<double>(), 1e5);
+  EXPECT_EQ(s.parameters["loop"]["input_limit"], ".inf");  // defaults written, infinity round-trips
+  const auto o = s.run(scenario::RunOptions{});
+  EXPECT_TRUE(o.run.ok) << o.run.message;
+  EXPECT_EQ(o.trace.rows(), 11u);
+}
+
+TEST(Scenario, BuiltinsLoadByShortOrFullName) {
+  ASSERT_FALSE(scenario::builtin_scenarios().empty());
+  for (const auto& [name, description] : scenario::builtin_scenarios()) {
+    EXPECT_FALSE(description.empty()) << name << " needs a first-line '# description'";
+    EXPECT_NO_THROW(scenario::load(name)) << name;
+  }
+  EXPECT_NO_THROW(scenario::load("mass_lugre_pid"));
+}
