@@ -1,1 +1,11 @@
-
+# Numbered, runnable examples; each is also a test (label: example) so CI keeps them working.
+file(GLOB FRICTIONLAB_EXAMPLES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/[0-9][0-9]_*.cpp)
+foreach(src ${FRICTIONLAB_EXAMPLES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(example_${name} ${src})
+  target_link_libraries(example_${name} PRIVATE frictionlab::frictionlab frictionlab_warnings)
+  if(FRICTIONLAB_BUILD_TESTS)
+    add_test(NAME example_${name} COMMAND example_${name})
+    set_tests_properties(example_${name} PROPERTIES LABELS example)
+  endif()
+endforeach()

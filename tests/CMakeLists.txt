@@ -17,3 +17,12 @@ foreach(src ${FRICTIONLAB_TEST_SOURCES})
   target_compile_definitions(${name} PRIVATE FRICTIONLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endforeach()
+
+# The command line, end to end: exit codes, outputs, nothing written on bad input.
+target_compile_definitions(test_cli PRIVATE FRICTIONLAB_CLI="$<TARGET_FILE:frictionlab_cli>")
+add_dependencies(test_cli frictionlab_cli)
+
+# An installed package that a separate project can find_package.
+add_test(NAME install_consumer
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(install_consumer PROPERTIES LABELS integration TIMEOUT 600)

@@ -1,0 +1,134 @@
+// The frictionlab command line end to end.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int status;
+  std::string err;
+};
+
+Result cli(const std::string& args, const fs::path& dir) {
+  fs::create_directories(dir);
+  const fs::path err = dir / "stderr.txt";
+  const std::string cmd = std::string(FRICTIONLAB_CLI) + " " + args + " > " + (dir / "stdout.txt").string() + " 2> " +
+                          err.string();
+  const int rc = std::system(cmd.c_str());
+  std::ifstream in(err);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, ss.str()};
+}
+
+fs::path scratch(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("frictionlab_test_cli_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(p);
+  return p;
+}
+
+bool has_temporaries(const fs::path& dir) {
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.path().string().find(".tmp.") != std::string::npos) return true;
+  return false;
+}
+
+}  // namespace
+
+TEST(Cli, BadInputExitsTwoAndWritesNothing) {
+  const fs::path dir = scratch("bad");
+  const fs::path out = dir / "out";
+  fs::create_directories(dir);
+  std::ofstream(dir / "typo.yaml") << "kind: mass_pid\nplant:\n  inertia: 1\n  frcition: {model: none}\n";
+  auto r = cli("run " + (dir / "typo.yaml").string() + " --out " + out.string(), dir);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("typo.yaml:4: unknown key 'frcition' in plant"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+  r = cli("run mass_lugre_pid --set plant.inertia=-1 --out " + out.string(), dir);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("plant.inertia must be > 0, got -1"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+  r = cli("reproduce no-such-study --out " + out.string(), dir);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_FALSE(fs::exists(out));
+  fs::remove_all(dir);
+}
+
+TEST(Cli, RunWritesTraceSummaryAndPlots) {
+  const fs::path dir = scratch("run");
+  const auto r = cli("run mass_lugre_pid --set loop.duration=0.5 --set loop.seed=11 --out " + (dir / "o").string(), dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* f : {"trace.csv", "summary.json", "signals.png", "signals.svg"})
+    EXPECT_TRUE(fs::exists(dir / "o" / f)) << f;
+  EXPECT_FALSE(has_temporaries(dir / "o"));
+  std::ifstream in(dir / "o" / "summary.json");
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["seed"], 11);
+  EXPECT_EQ(j["ok"], true);
+  EXPECT_DOUBLE_EQ(j["parameters"]["loop"]["duration"].get<double>(), 0.5);
+  EXPECT_TRUE(j["metrics"].contains("rms_error_m"));
+  std::ifstream csv(dir / "o" / "trace.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header.rfind("t [s],theta [rad],omega [rad/s]", 0), 0u) << header;
+  fs::remove_all(dir);
+}
+
+TEST(Cli, DivergedRunExitsOneWithAClearMessage) {
+  const fs::path dir = scratch("div");
+  const auto r = cli("run mass_lugre_pid --set plant.inertia=1e-9 --set loop.integrator.substeps=1 --out " +
+                         (dir / "o").string(),
+                     dir);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("diverged at t = "), std::string::npos) << r.err;
+  std::ifstream in(dir / "o" / "summary.json");
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["ok"], false);
+  EXPECT_NE(j["message"].get<std::string>().find("diverged"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+TEST(Cli, ReproduceQuickWritesReportJsonAndFigures) {
+  const fs::path dir = scratch("repro");
+  const auto r = cli("reproduce core-lugre-ff --quick --quiet --out " + (dir / "o").string(), dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const fs::path s = dir / "o" / "core-lugre-ff";
+  for (const char* f : {"report.md", "results.json", "tracking_error.png", "tracking_error.svg"})
+    EXPECT_TRUE(fs::exists(s / f)) << f;
+  std::ifstream in(s / "results.json");
+  const auto j = nlohmann::json::parse(in);
+  ASSERT_EQ(j["cases"].size(), 2u);
+  for (const auto& c : j["cases"]) {
+    EXPECT_EQ(c["study"], "core-lugre-ff");
+    EXPECT_TRUE(c["metrics"]["rms_error_m"].is_number());
+    EXPECT_TRUE(c.contains("compensator"));
+    EXPECT_TRUE(c["parameters"].contains("plant"));
+  }
+  std::ifstream out(dir / "stdout.txt");
+  std::stringstream ss;
+  ss << out.rdbuf();
+  EXPECT_NE(ss.str().find("RMS error"), std::string::npos);  // the table on stdout
+  fs::remove_all(dir);
+}
+
+TEST(Cli, ListShowsStudiesAndScenarios) {
+  const fs::path dir = scratch("list");
+  ASSERT_EQ(cli("list", dir).status, 0);
+  std::ifstream out(dir / "stdout.txt");
+  std::stringstream ss;
+  ss << out.rdbuf();
+  EXPECT_NE(ss.str().find("core-lugre-ff"), std::string::npos);
+  EXPECT_NE(ss.str().find("scenarios/mass_lugre_pid.yaml"), std::string::npos);
+  fs::remove_all(dir);
+}
