@@ -85,3 +85,11 @@ TEST(Scenario, BuiltinsLoadByShortOrFullName) {
   }
   EXPECT_NO_THROW(scenario::load("mass_lugre_pid"));
 }
+
+TEST(Scenario, DescribeListsEveryFieldWithDefaultUnitAndRange) {
+  const std::string d = scenario::describe_kind("mass_pid");
+  EXPECT_NE(d.find("plant.inertia = 1 kg m^2  # inertia J (> 0)"), std::string::npos) << d;
+  EXPECT_NE(d.find("loop.integrator.method = exact"), std::string::npos) << d;
+  EXPECT_NE(d.find("loop.input_limit = inf"), std::string::npos) << d;
+  EXPECT_THROW(scenario::describe_kind("nope"), InvalidParameter);
+}

@@ -87,6 +87,10 @@ int main(int argc, char** argv) {
 
   auto* list = app.add_subcommand("list", "list built-in studies, scenarios and scenario kinds");
 
+  auto* describe = app.add_subcommand("describe", "every field of a scenario kind: default, unit, allowed values");
+  std::string kind_name;
+  describe->add_option("KIND", kind_name, "scenario kind (see `frictionlab list`)")->required();
+
   auto* repro = app.add_subcommand("reproduce", "reproduce studies (all when none is named)");
   std::vector<std::string> names;
   study::Options opts;
@@ -107,6 +111,10 @@ int main(int argc, char** argv) {
   try {
     if (*run) return run_scenario(scenario_file, sets, run_out, quiet);
     if (*list) return list_all();
+    if (*describe) {
+      std::cout << scenario::describe_kind(kind_name);
+      return 0;
+    }
     if (*repro) {
       opts.out = repro_out;
       return study::reproduce(names, opts);

@@ -15,7 +15,7 @@ std::string format_number(double x) {
 std::string Range::describe() const {
   const bool lo = std::isfinite(min);
   const bool hi = std::isfinite(max);
-  if (!lo && !hi) return "a number (not NaN)";
+  if (!lo && !hi) return "any number";
   if (lo && !hi) return fmt::format("{} {}", min_open ? ">" : ">=", format_number(min));
   if (!lo && hi) return fmt::format("{} {}", max_open ? "<" : "<=", format_number(max));
   return fmt::format("in {}{}, {}{}", min_open ? "(" : "[", format_number(min), format_number(max),

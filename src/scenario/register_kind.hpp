@@ -154,6 +154,41 @@ class JsonWriter {
   nlohmann::json& j_;
 };
 
+// One line per field: path, default, unit, allowed values, meaning (for `frictionlab describe`).
+class DocWriter {
+ public:
+  DocWriter(std::string& out, std::string prefix) : out_(out), prefix_(std::move(prefix)) {}
+  template <class T>
+  void operator()(std::string_view name, const T& x, Range r, std::string_view unit, std::string_view doc) {
+    line(name, fmt::format("{}", x), unit, r.describe(), doc);
+  }
+  template <class T>
+  void operator()(std::string_view name, const T& x, std::string_view doc) {
+    if constexpr (Described<T>) {
+      out_ += fmt::format("{}:  # {}\n", join_path(prefix_, name), doc);
+      DocWriter inner(out_, join_path(prefix_, name));
+      T::fields(x, inner);
+    } else if constexpr (NamedEnum<T>) {
+      line(name, std::string(enum_name(x)), "", "one of " + enum_choices<T>(), doc);
+    } else if constexpr (std::is_same_v<T, bool>) {
+      line(name, x ? "true" : "false", "", "true | false", doc);
+    } else if constexpr (std::is_same_v<T, std::vector<double>>) {
+      line(name, fmt::format("[{}]", fmt::join(x, ", ")), "", "list of numbers", doc);
+    } else {
+      line(name, fmt::format("{}", x), "", "", doc);
+    }
+  }
+
+ private:
+  void line(std::string_view name, const std::string& value, std::string_view unit, const std::string& allowed,
+            std::string_view doc) {
+    out_ += fmt::format("{} = {}{}{}  # {}{}\n", join_path(prefix_, name), value, unit.empty() ? "" : " ", unit, doc,
+                        allowed.empty() ? "" : " (" + allowed + ")");
+  }
+  std::string& out_;
+  std::string prefix_;
+};
+
 template <Described T>
 nlohmann::json to_json(const T& x) {
   nlohmann::json j = nlohmann::json::object();
@@ -192,6 +227,13 @@ void register_kind(std::string name, std::string description,
     return std::make_pair(std::move(params), std::move(go));
   };
   e.defaults = [] { return detail::to_json(Config{}); };
+  e.describe = [] {
+    std::string out;
+    const Config defaults{};
+    detail::DocWriter w(out, "");
+    Config::fields(defaults, w);
+    return out;
+  };
   detail::add_kind(std::move(e));
 }
 

@@ -241,6 +241,15 @@ std::vector<std::pair<std::string, std::string>> builtin_scenarios() {
   return out;
 }
 
+std::string describe_kind(const std::string& kind) {
+  std::string names;
+  for (const auto& e : detail::kinds_registered()) {
+    if (e.name == kind) return "kind = " + kind + "  # " + e.description + "\n" + e.describe();
+    names += (names.empty() ? "" : ", ") + e.name;
+  }
+  throw InvalidParameter(fmt::format("describe: no scenario kind '{}' (kinds: {})", kind, names));
+}
+
 std::vector<std::pair<std::string, std::string>> kinds() {
   std::vector<std::pair<std::string, std::string>> out;
   for (const auto& e : detail::kinds_registered()) out.emplace_back(e.name, e.description);

@@ -48,6 +48,7 @@ struct KindEntry {
                                                                                    const void* context)>
       load;
   std::function<nlohmann::json()> defaults;
+  std::function<std::string()> describe;
 };
 void add_kind(KindEntry entry);
 // Implemented in src/scenario/yaml_fields.cpp: fills a Described struct from a YAML node.
@@ -74,5 +75,9 @@ const std::string* builtin_text(const std::string& name);
 
 // All registered kinds (name, description).
 std::vector<std::pair<std::string, std::string>> kinds();
+
+// Every field of a kind's Config with its default, unit, allowed values and meaning.
+// Throws InvalidParameter for an unknown kind.
+std::string describe_kind(const std::string& kind);
 
 }  // namespace frictionlab::scenario
