@@ -98,7 +98,8 @@ std::vector<Case> sim_cases(const study::Options& o) {
   }
   // The same adaptive Dahl case through the reference integrator and the Kalman-Bucy form.
   const std::string amp = "control.reference.amplitude=" + num(sim_amplitudes()[0].value);
-  cases.push_back({"A4.36mrad_adaptive_dahl_cvode",
+  if (!o.quick)  // CVODE is slow; tests/test_seed001_study.cpp compares with it in CI
+    cases.push_back({"A4.36mrad_adaptive_dahl_cvode",
                    {{"condition", "A4.36mrad"}, {"compensator", "adaptive_dahl"}, {"integrator", "cvode"},
                     {"filter_form", "discrete"}},
                    "scenarios/ekbf_sim.yaml",
@@ -171,7 +172,7 @@ void sim_report(const std::vector<CaseResult>& results, ReportBuilder& rb) {
               fmt::format("Like Fig. 4: true vs estimated friction torque, amplitude {} rad.", amp.value));
   }
   const std::string base = "A4.36mrad_adaptive_dahl";
-  if (find(results, base + "_cvode")) {
+  if (find(results, base + "_continuous")) {
     Table t;
     t.title = "ekbf-sim: the adaptive Dahl case by integrator and filter form";
     t.header = {"integrator / filter form", "RMS error [rad]", "relative to exact + discrete"};
@@ -182,6 +183,7 @@ void sim_report(const std::vector<CaseResult>& results, ReportBuilder& rb) {
              {base + "_continuous", "exact / continuous (Kalman-Bucy)"},
              {"A4.36mrad_kf2", "KF order 2: exact / discrete"},
              {"A4.36mrad_kf2_continuous", "KF order 2: exact / continuous (Kalman-Bucy)"}}) {
+      if (!find(results, id)) continue;  // the CVODE case is left out of quick runs
       const double v = metric(results, id, "rms_error_rad");
       t.rows.push_back({label, sci_or_failed(v), std::isnan(v) ? "—" : study::fmt_percent(study::percent_change(ref, v))});
     }
