@@ -24,5 +24,6 @@ add_dependencies(test_cli frictionlab_cli)
 
 # An installed package that a separate project can find_package.
 add_test(NAME install_consumer
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                 "${CMAKE_CXX_FLAGS}")
 set_tests_properties(install_consumer PROPERTIES LABELS integration TIMEOUT 600)
