@@ -124,3 +124,25 @@ TEST(Sensor, QuantisesToTheResolution) {
   EXPECT_NEAR(sum / n, 0.0, 5 * 0.5 / std::sqrt(n));
   EXPECT_NEAR(std::sqrt(sq / n), 0.5, 0.02);
 }
+
+TEST(Loop, ActuatorLimitClampsTheAppliedInput) {
+  const auto free = run({"loop.duration=1"});
+  const auto limited = run({"loop.duration=1", "loop.input_limit=1.2"});
+  ASSERT_TRUE(limited.run.ok) << limited.run.message;
+  double free_max = 0, limited_max = 0;
+  for (double u : free.trace.column("u")) free_max = std::max(free_max, std::fabs(u));
+  for (double u : limited.trace.column("u")) limited_max = std::max(limited_max, std::fabs(u));
+  EXPECT_GT(free_max, 1.2);  // the limit is active in this case
+  EXPECT_LE(limited_max, 1.2);
+}
+
+TEST(Loop, OneSampleOfIoDelayShiftsTheAppliedInput) {
+  // With the delay, the input applied on [t_k, t_k+1] is the one computed at t_k-1: the first
+  // period gets zero, and u_pid computed at k appears in u at k + 1 (no feedforward here).
+  const auto o = run({"loop.duration=0.05", "loop.io_delay_samples=1", "feedforward.acceleration=false"});
+  ASSERT_TRUE(o.run.ok);
+  const auto& u = o.trace.column("u");
+  const auto& pid = o.trace.column("u_pid");
+  EXPECT_EQ(u[0], 0.0);
+  for (std::size_t k = 1; k < u.size(); ++k) EXPECT_DOUBLE_EQ(u[k], pid[k - 1]) << k;
+}
