@@ -18,7 +18,7 @@ DisturbanceObserver::DisturbanceObserver(const DisturbanceObserverParams& p) : p
 // q² = s² − det A, c = cosh(qT) (cos for q² < 0), σ = sinh(qT)/q (sin(|q|T)/|q|; T for q = 0).
 void DisturbanceObserver::discretise(double period) noexcept {
   const double s = 0.5 * a_.trace();
-  const double det = a_.determinant();
+  const double det = a_(0, 0) * a_(1, 1) - a_(0, 1) * a_(1, 0);
   const double q2 = s * s - det;
   double c, sigma;
   if (q2 > 0.0) {

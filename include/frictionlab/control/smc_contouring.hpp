@@ -140,7 +140,7 @@ inline Status SmcContouring::step(const path::PathParams& path, double t, const 
   const Vec2 S_d1_target = -s_.gain.cwiseProduct(S) - Q.cwiseProduct(sat);
   const Vec2 e_d2_required = S_d1_target - slope.cwiseProduct(k.e_d1) - phi_rate.cwiseProduct(beta).cwiseProduct(k.e);
   const Vec2 rhs = e_d2_required - k.e_d2_free;
-  const double det = k.B.determinant();
+  const double det = k.B(0, 0) * k.B(1, 1) - k.B(0, 1) * k.B(1, 0);
   if (!(std::fabs(det) > 1e-12)) return Status::kNumericalFailure;
   Mat2 B_inv;
   B_inv << k.B(1, 1), -k.B(0, 1), -k.B(1, 0), k.B(0, 0);

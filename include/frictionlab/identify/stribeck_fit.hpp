@@ -1,0 +1,73 @@
+#pragma once
+// Nonlinear least-squares fit of the static friction model of seed 000 Eq. 4 to steady-state
+// (velocity, friction) points (offline: allocates, throws).
+//
+//   f(v) = β1 sgn(v) + (β2 − β1) sgn(v) exp(−(|v|/v_o)^γ) + β3 v
+//
+// The model is friction::force(StribeckSet) itself (one model for plant, compensator and fit).
+// Ceres (Levenberg-Marquardt, central numeric differences) fits p = [β1, β2, β3, γ, ln v_o] from
+// several starts; the covariance is s² (JᵀJ)⁺ at the optimum with s² = Σr²/(n − 5) (Gauss-Newton
+// approximation, pseudo-inverse by SVD), and v_o's standard error is v_o · σ(ln v_o).
+//
+// Identifiability (pitfall 11): γ and v_o only matter through the Stribeck term (β2 − β1). The fit
+// is reported `stribeck_identifiable` only when (a) JᵀJ is well conditioned, (b) the Stribeck
+// drop is resolved, z = |β2 − β1| / σ(β2 − β1) >= identifiability_z, and (c) γ and v_o have
+// relative standard errors <= max_relative_std. Otherwise the reduced model β2 = β1
+// (f = β1 sgn v + β3 v, linear least squares) is reported, γ and v_o are NaN, and `note` says
+// why. Points with v = 0 are not used (sgn(0) carries no information about the curve).
+#include <array>
+#include <span>
+#include <string>
+#include <string_view>
+
+#include <Eigen/Core>
+
+#include "frictionlab/core/fields.hpp"
+#include "frictionlab/friction/stribeck.hpp"
+
+namespace frictionlab::identify {
+
+struct FitOptions {
+  double identifiability_z = 3.0;   // [-]
+  double max_relative_std = 0.5;    // [-]
+  bool directional = false;         // fit v > 0 and v < 0 separately
+  double max_condition = 1e12;      // of the scaled JᵀJ
+
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v("identifiability_z", s.identifiability_z, Range::positive(), "-", "|b2 - b1| / sd needed to resolve the Stribeck term");
+    v("max_relative_std", s.max_relative_std, Range::positive(), "-", "largest relative std of gamma, v_o accepted");
+    v("directional", s.directional, "fit each direction separately");
+    v("max_condition", s.max_condition, Range::positive(), "-", "largest condition number of the scaled J^T J");
+  }
+};
+
+struct FitResult {
+  friction::StribeckSet set;      // fitted; with !stribeck_identifiable β2 = β1 and γ, v_o NaN
+  std::array<double, 5> std_error{};  // β1, β2, β3, γ, v_o (NaN where not identifiable)
+  Eigen::Matrix<double, 5, 5> covariance = Eigen::Matrix<double, 5, 5>::Zero();  // same order
+  bool stribeck_identifiable = false;
+  double z_stribeck = 0.0;        // |β2 − β1| / σ(β2 − β1) of the full fit
+  double residual_rms = 0.0;      // [N]
+  int points = 0;
+  std::string note;               // why γ, v_o are or are not reported
+};
+
+// Throws InvalidParameter naming `source` when fewer than 3 points with v != 0 remain, or a value
+// is not finite.
+FitResult fit_stribeck(std::span<const double> velocity, std::span<const double> friction_force,
+                       const FitOptions& options, std::string_view source = "data");
+
+struct DirectionalFit {
+  FitResult positive;  // both directions unless options.directional
+  FitResult negative;  // fit of v < 0 when options.directional (else equal to positive)
+  bool directional = false;
+  friction::StribeckParams params() const;  // scenario-ready Eq. 4 parameters
+};
+DirectionalFit fit_friction(std::span<const double> velocity, std::span<const double> friction_force,
+                            const FitOptions& options, std::string_view source = "data");
+
+// A scenario-ready YAML snippet (friction: model: stribeck ...) with the uncertainties as comments.
+std::string yaml_snippet(const DirectionalFit& fit, std::string_view source);
+
+}  // namespace frictionlab::identify

@@ -1,0 +1,307 @@
+#include "frictionlab/identify/stribeck_fit.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include <ceres/ceres.h>
+#include <fmt/format.h>
+#include <Eigen/Dense>
+#include <Eigen/SVD>
+
+#include "frictionlab/core/error.hpp"
+#include "frictionlab/core/validate.hpp"
+
+namespace frictionlab::identify {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// p = [β1, β2, β3, γ, ln v_o]
+friction::StribeckSet to_set(const double* p) {
+  return friction::StribeckSet{p[0], p[1], p[2], p[3], std::exp(p[4])};
+}
+
+struct Residual {
+  double v, f;
+  bool operator()(const double* const p, double* r) const {
+    r[0] = friction::force(to_set(p), v) - f;
+    return true;
+  }
+};
+
+struct Points {
+  std::vector<double> v, f;
+};
+
+Points usable(std::span<const double> v, std::span<const double> f, std::string_view source) {
+  if (v.size() != f.size())
+    throw InvalidParameter(fmt::format("{}: {} velocities but {} forces", source, v.size(), f.size()));
+  Points p;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (!std::isfinite(v[i]) || !std::isfinite(f[i]))
+      throw InvalidParameter(fmt::format("{}: point {} is not finite (v = {}, f = {})", source, i + 1, v[i], f[i]));
+    if (v[i] == 0.0) continue;
+    p.v.push_back(v[i]);
+    p.f.push_back(f[i]);
+  }
+  if (p.v.size() < 3)
+    throw InvalidParameter(fmt::format(
+        "{}: {} points with non-zero velocity, at least 3 are needed to fit beta1 and beta3 (and 6 for the "
+        "Stribeck parameters)",
+        source, p.v.size()));
+  return p;
+}
+
+// Reduced model f = β1 sgn v + β3 v by linear least squares, with its covariance.
+FitResult fit_reduced(const Points& pts) {
+  const auto n = static_cast<Eigen::Index>(pts.v.size());
+  Eigen::MatrixXd X(n, 2);
+  Eigen::VectorXd y(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    X(i, 0) = pts.v[static_cast<std::size_t>(i)] > 0 ? 1.0 : -1.0;
+    X(i, 1) = pts.v[static_cast<std::size_t>(i)];
+    y(i) = pts.f[static_cast<std::size_t>(i)];
+  }
+  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(X);
+  const Eigen::Vector2d b = qr.solve(y);
+  const Eigen::VectorXd r = X * b - y;
+  const double dof = std::max<double>(1.0, static_cast<double>(n - 2));
+  const double s2 = r.squaredNorm() / dof;
+  const Eigen::Matrix2d cov = s2 * (X.transpose() * X).completeOrthogonalDecomposition().pseudoInverse();
+  FitResult out;
+  out.set = {b(0), b(0), b(1), kNaN, kNaN};
+  out.covariance.setConstant(kNaN);
+  out.covariance(0, 0) = out.covariance(0, 1) = out.covariance(1, 0) = out.covariance(1, 1) = cov(0, 0);
+  out.covariance(0, 2) = out.covariance(2, 0) = out.covariance(1, 2) = out.covariance(2, 1) = cov(0, 1);
+  out.covariance(2, 2) = cov(1, 1);
+  out.std_error = {std::sqrt(cov(0, 0)), std::sqrt(cov(0, 0)), std::sqrt(cov(1, 1)), kNaN, kNaN};
+  out.residual_rms = std::sqrt(r.squaredNorm() / static_cast<double>(n));
+  out.points = static_cast<int>(n);
+  return out;
+}
+
+struct FullFit {
+  std::array<double, 5> p{};
+  double cost = std::numeric_limits<double>::infinity();
+};
+
+FullFit solve_full(const Points& pts, std::array<double, 5> start) {
+  ceres::Problem problem;
+  double* p = start.data();
+  for (std::size_t i = 0; i < pts.v.size(); ++i) {
+    auto* cost = new ceres::NumericDiffCostFunction<Residual, ceres::CENTRAL, 1, 5>(new Residual{pts.v[i], pts.f[i]});
+    problem.AddResidualBlock(cost, nullptr, p);
+  }
+  double vmin = std::numeric_limits<double>::infinity(), vmax = 0.0;
+  for (double v : pts.v) {
+    vmin = std::min(vmin, std::fabs(v));
+    vmax = std::max(vmax, std::fabs(v));
+  }
+  problem.SetParameterLowerBound(p, 0, 0.0);
+  problem.SetParameterLowerBound(p, 1, 0.0);
+  problem.SetParameterLowerBound(p, 3, 0.2);
+  problem.SetParameterUpperBound(p, 3, 10.0);
+  problem.SetParameterLowerBound(p, 4, std::log(vmin * 1e-2));
+  problem.SetParameterUpperBound(p, 4, std::log(vmax * 1e2));
+  ceres::Solver::Options options;
+  options.linear_solver_type = ceres::DENSE_QR;
+  options.max_num_iterations = 200;
+  options.function_tolerance = 1e-14;
+  options.parameter_tolerance = 1e-12;
+  options.gradient_tolerance = 1e-14;
+  options.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(options, &problem, &summary);
+  FullFit out;
+  out.p = start;
+  out.cost = summary.final_cost;
+  return out;
+}
+
+// Gauss-Newton covariance at p (central differences of the same residuals).
+Eigen::Matrix<double, 5, 5> covariance_at(const Points& pts, const std::array<double, 5>& p, double& condition) {
+  const auto n = static_cast<Eigen::Index>(pts.v.size());
+  Eigen::MatrixXd J(n, 5);
+  Eigen::VectorXd r(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Residual res{pts.v[static_cast<std::size_t>(i)], pts.f[static_cast<std::size_t>(i)]};
+    res(p.data(), &r(i));
+    for (int j = 0; j < 5; ++j) {
+      std::array<double, 5> a = p, b = p;
+      const double h = 1e-6 * std::max(1.0, std::fabs(p[static_cast<std::size_t>(j)]));
+      a[static_cast<std::size_t>(j)] += h;
+      b[static_cast<std::size_t>(j)] -= h;
+      double ra = 0, rb = 0;
+      res(a.data(), &ra);
+      res(b.data(), &rb);
+      J(i, j) = (ra - rb) / (2 * h);
+    }
+  }
+  const Eigen::Matrix<double, 5, 5> JtJ = J.transpose() * J;
+  // Condition of the column-scaled JᵀJ (scale-free), and its pseudo-inverse.
+  Eigen::Matrix<double, 5, 1> d;
+  for (int j = 0; j < 5; ++j) d(j) = JtJ(j, j) > 0 ? 1.0 / std::sqrt(JtJ(j, j)) : 1.0;
+  const Eigen::Matrix<double, 5, 5> scaled = d.asDiagonal() * JtJ * d.asDiagonal();
+  // Offline and dynamic-size (GCC 12 misreads the fixed-size SVD as uninitialised).
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(Eigen::MatrixXd(scaled), Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const Eigen::VectorXd sv = svd.singularValues();
+  condition = sv(4) > 0 ? sv(0) / sv(4) : std::numeric_limits<double>::infinity();
+  Eigen::VectorXd inv(5);
+  for (int j = 0; j < 5; ++j) inv(j) = sv(j) > 1e-14 * sv(0) ? 1.0 / sv(j) : 0.0;
+  const Eigen::MatrixXd pinv = svd.matrixV() * inv.asDiagonal() * svd.matrixU().transpose();
+  const double dof = std::max<double>(1.0, static_cast<double>(n - 5));
+  const double s2 = r.squaredNorm() / dof;
+  return s2 * (d.asDiagonal() * pinv * d.asDiagonal());
+}
+
+}  // namespace
+
+FitResult fit_stribeck(std::span<const double> velocity, std::span<const double> friction_force,
+                       const FitOptions& options, std::string_view source) {
+  validate(options, "fit");
+  const Points pts = usable(velocity, friction_force, source);
+  FitResult reduced = fit_reduced(pts);
+  if (pts.v.size() < 6) {
+    reduced.note = fmt::format("{} points: too few for the 5-parameter fit; beta2 = beta1 assumed, gamma and v_o "
+                               "not identifiable",
+                               pts.v.size());
+    return reduced;
+  }
+  // Starts: β1, β3 from the reduced fit of the faster half; β2 from the slowest points.
+  std::vector<double> speeds;
+  for (double v : pts.v) speeds.push_back(std::fabs(v));
+  std::sort(speeds.begin(), speeds.end());
+  const double median = speeds[speeds.size() / 2];
+  Points fast;
+  for (std::size_t i = 0; i < pts.v.size(); ++i)
+    if (std::fabs(pts.v[i]) >= median) {
+      fast.v.push_back(pts.v[i]);
+      fast.f.push_back(pts.f[i]);
+    }
+  const FitResult base = fast.v.size() >= 3 ? fit_reduced(fast) : reduced;
+  double slow_level = 0.0;
+  int slow_n = 0;
+  for (std::size_t i = 0; i < pts.v.size(); ++i)
+    if (std::fabs(pts.v[i]) <= speeds[std::min<std::size_t>(2, speeds.size() - 1)]) {
+      slow_level += std::fabs(pts.f[i] - base.set.beta3 * pts.v[i]);
+      ++slow_n;
+    }
+  slow_level /= std::max(1, slow_n);
+  FullFit best;
+  for (double q : {0.1, 0.3, 0.5, 0.7})
+    for (double gamma : {1.0, 2.0}) {
+      const double vo = speeds[static_cast<std::size_t>(q * static_cast<double>(speeds.size() - 1))];
+      const FullFit f = solve_full(pts, {std::max(0.0, base.set.beta1), std::max(0.0, slow_level),
+                                         base.set.beta3, gamma, std::log(vo)});
+      if (f.cost < best.cost) best = f;
+    }
+  double condition = 0.0;
+  const Eigen::Matrix<double, 5, 5> cov_log = covariance_at(pts, best.p, condition);
+  FitResult full;
+  full.set = to_set(best.p.data());
+  full.points = static_cast<int>(pts.v.size());
+  full.residual_rms = std::sqrt(2.0 * best.cost / static_cast<double>(pts.v.size()));
+  // Transform ln v_o → v_o: σ(v_o) = v_o σ(ln v_o).
+  Eigen::Matrix<double, 5, 5> Jt = Eigen::Matrix<double, 5, 5>::Identity();
+  Jt(4, 4) = full.set.v_o;
+  full.covariance = Jt * cov_log * Jt.transpose();
+  for (int j = 0; j < 5; ++j) full.std_error[static_cast<std::size_t>(j)] = std::sqrt(std::max(0.0, full.covariance(j, j)));
+  const double var_diff = full.covariance(0, 0) + full.covariance(1, 1) - 2.0 * full.covariance(0, 1);
+  full.z_stribeck = var_diff > 0 ? std::fabs(full.set.beta2 - full.set.beta1) / std::sqrt(var_diff)
+                                 : std::numeric_limits<double>::infinity();
+  const double rel_gamma = full.std_error[3] / full.set.gamma, rel_vo = full.std_error[4] / full.set.v_o;
+  std::string why;
+  if (!(condition <= options.max_condition)) why = fmt::format("J^T J is singular (condition {:.3g})", condition);
+  else if (!(full.z_stribeck >= options.identifiability_z))
+    why = fmt::format("the Stribeck drop beta2 - beta1 = {:.4g} is within {:.2f} standard errors of zero (need {})",
+                      full.set.beta2 - full.set.beta1, full.z_stribeck, options.identifiability_z);
+  else if (!(rel_gamma <= options.max_relative_std) || !(rel_vo <= options.max_relative_std))
+    why = fmt::format("relative standard errors gamma {:.3g}, v_o {:.3g} exceed {}", rel_gamma, rel_vo,
+                      options.max_relative_std);
+  if (why.empty()) {
+    full.stribeck_identifiable = true;
+    full.note = fmt::format("Stribeck term resolved: (beta2 - beta1)/sd = {:.1f}", full.z_stribeck);
+    return full;
+  }
+  reduced.z_stribeck = full.z_stribeck;
+  reduced.note = "gamma and v_o not identifiable: " + why + "; reporting beta2 = beta1";
+  return reduced;
+}
+
+DirectionalFit fit_friction(std::span<const double> velocity, std::span<const double> friction_force,
+                            const FitOptions& options, std::string_view source) {
+  DirectionalFit out;
+  out.directional = options.directional;
+  if (!options.directional) {
+    out.positive = fit_stribeck(velocity, friction_force, options, source);
+    out.negative = out.positive;
+    return out;
+  }
+  if (velocity.size() != friction_force.size())
+    throw InvalidParameter(fmt::format("{}: {} velocities but {} forces", source, velocity.size(), friction_force.size()));
+  std::vector<double> vp, fp, vn, fn;
+  for (std::size_t i = 0; i < velocity.size(); ++i) {
+    if (velocity[i] > 0) {
+      vp.push_back(velocity[i]);
+      fp.push_back(friction_force[i]);
+    } else if (velocity[i] < 0) {
+      vn.push_back(velocity[i]);
+      fn.push_back(friction_force[i]);
+    }
+  }
+  out.positive = fit_stribeck(vp, fp, options, fmt::format("{} (v > 0)", source));
+  out.negative = fit_stribeck(vn, fn, options, fmt::format("{} (v < 0)", source));
+  return out;
+}
+
+namespace {
+// Placeholders where γ, v_o are not identifiable: with β2 = β1 they have no effect.
+friction::StribeckSet usable_set(const FitResult& r) {
+  friction::StribeckSet s = r.set;
+  if (!r.stribeck_identifiable) {
+    s.beta2 = s.beta1;
+    s.gamma = 2.0;
+    s.v_o = 1.0;
+  }
+  s.beta1 = std::max(0.0, s.beta1);
+  s.beta2 = std::max(0.0, s.beta2);
+  s.beta3 = std::max(0.0, s.beta3);
+  return s;
+}
+}  // namespace
+
+friction::StribeckParams DirectionalFit::params() const {
+  friction::StribeckParams p;
+  p.positive = usable_set(positive);
+  p.negative = usable_set(negative);
+  p.directional = directional;
+  return p;
+}
+
+std::string yaml_snippet(const DirectionalFit& fit, std::string_view source) {
+  const auto set_yaml = [](const char* name, const FitResult& r, const friction::StribeckSet& s) {
+    std::string y = fmt::format("    {}:  # {} points, residual RMS {:.4g} N; {}\n", name, r.points, r.residual_rms, r.note);
+    y += fmt::format("      beta1: {:.9g}  # +- {:.3g} N\n", s.beta1, r.std_error[0]);
+    y += fmt::format("      beta2: {:.9g}  # +- {:.3g} N\n", s.beta2, r.std_error[1]);
+    y += fmt::format("      beta3: {:.9g}  # +- {:.3g} N s/m\n", s.beta3, r.std_error[2]);
+    if (r.stribeck_identifiable) {
+      y += fmt::format("      gamma: {:.9g}  # +- {:.3g}\n", s.gamma, r.std_error[3]);
+      y += fmt::format("      v_o: {:.9g}  # +- {:.3g} m/s\n", s.v_o, r.std_error[4]);
+    } else {
+      y += fmt::format("      gamma: {:.9g}  # not identifiable: no effect while beta2 = beta1\n", s.gamma);
+      y += fmt::format("      v_o: {:.9g}  # not identifiable: no effect while beta2 = beta1\n", s.v_o);
+    }
+    return y;
+  };
+  const friction::StribeckParams p = fit.params();
+  std::string y = fmt::format("# Eq. 4 friction identified by frictionlab from {} (SI: N, m/s)\n", source);
+  y += "friction:\n  model: stribeck\n  stribeck:\n";
+  y += fmt::format("    directional: {}\n", fit.directional ? "true" : "false");
+  y += set_yaml("positive", fit.positive, p.positive);
+  y += set_yaml("negative", fit.negative, p.negative);
+  return y;
+}
+
+}  // namespace frictionlab::identify
