@@ -7,6 +7,7 @@ namespace frictionlab::study {
 void register_builtin() {
   static const bool done = [] {
     register_core_kinds();    // src/study/core_study.cpp: mass/inertia + PID + LuGre
+    register_seed000();       // src/study/seed000.cpp: feed drive (SMC/ASMC) and identification
     return true;
   }();
   (void)done;

@@ -3,4 +3,5 @@
 namespace frictionlab::study {
 void register_builtin();
 void register_core_kinds();
+void register_seed000();
 }  // namespace frictionlab::study
