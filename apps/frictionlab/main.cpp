@@ -9,6 +9,8 @@
 
 #include "frictionlab/core/error.hpp"
 #include "frictionlab/core/files.hpp"
+#include "frictionlab/identify/csv_log.hpp"       // seed 000: frictionlab identify
+#include "frictionlab/identify/stribeck_fit.hpp"  // seed 000: frictionlab identify
 #include "frictionlab/scenario/scenario.hpp"
 #include "frictionlab/study/study.hpp"
 #include "frictionlab/version.hpp"
@@ -99,6 +101,26 @@ int main(int argc, char** argv) {
   repro->add_flag("--traces", opts.traces, "write every case's trace CSV");
   repro->add_flag("--quiet", opts.quiet, "no progress on stderr");
 
+  // ---- seed 000: `frictionlab identify LOG.csv` (Eq. 4 fit of a user's log) -------------------
+  auto* ident = app.add_subcommand("identify", "fit the Eq. 4 friction model to a CSV log (velocity, force or current)");
+  std::string ident_file, ident_yaml = "out/identify/friction.yaml";
+  identify::CsvColumns ident_cols;
+  identify::FitOptions ident_fit;
+  ident->add_option("LOG", ident_file, "CSV file with a header of column names")->required();
+  ident->add_option("--velocity", ident_cols.velocity, "velocity column")->capture_default_str();
+  ident->add_option("--force", ident_cols.force, "friction force column (or use --current)");
+  ident->add_option("--current", ident_cols.current, "motor current column (with --force-constant)");
+  ident->add_option("--force-constant", ident_cols.force_constant, "force constant [N/A] for --current");
+  ident->add_option("--velocity-scale", ident_cols.velocity_scale, "factor from the file's velocity unit to m/s")
+      ->capture_default_str();
+  ident->add_option("--force-scale", ident_cols.force_scale, "factor from the file's force (or current) unit to N (A)")
+      ->capture_default_str();
+  ident->add_flag("--directional", ident_fit.directional, "fit each direction separately");
+  ident->add_option("--identifiability-z", ident_fit.identifiability_z,
+                    "|beta2 - beta1| / sd needed to report gamma and v_o")->capture_default_str();
+  ident->add_option("--yaml", ident_yaml, "where to write the scenario-ready YAML snippet")->capture_default_str();
+  // ---- end seed 000 ----------------------------------------------------------------------------
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -107,6 +129,16 @@ int main(int argc, char** argv) {
   try {
     if (*run) return run_scenario(scenario_file, sets, run_out, quiet);
     if (*list) return list_all();
+    if (*ident) {  // seed 000
+      const auto pts = identify::read_csv_points(ident_file, ident_cols);
+      const auto fit = identify::fit_friction(pts.velocity, pts.force, ident_fit, ident_file);
+      std::cout << fmt::format("Eq. 4 fit of {} ({} rows)\n", ident_file, pts.rows) << identify::summary_text(fit);
+      const fs::path yaml(ident_yaml);
+      if (yaml.has_parent_path()) fs::create_directories(yaml.parent_path());
+      write_file_atomic(yaml, identify::yaml_snippet(fit, ident_file));
+      std::cout << "wrote " << yaml.string() << "\n";
+      return 0;
+    }
     if (*repro) {
       opts.out = repro_out;
       return study::reproduce(names, opts);

@@ -280,6 +280,21 @@ friction::StribeckParams DirectionalFit::params() const {
   return p;
 }
 
+std::string summary_text(const DirectionalFit& fit) {
+  const auto one = [](const char* name, const FitResult& r) {
+    std::string t = fmt::format("{} ({} points, residual RMS {:.4g} N)\n", name, r.points, r.residual_rms);
+    const char* names[] = {"beta1 [N]", "beta2 [N]", "beta3 [N s/m]", "gamma [-]", "v_o [m/s]"};
+    const double values[] = {r.set.beta1, r.set.beta2, r.set.beta3, r.set.gamma, r.set.v_o};
+    for (int i = 0; i < 5; ++i) {
+      if (i >= 3 && !r.stribeck_identifiable) t += fmt::format("  {:<14} not identifiable\n", names[i]);
+      else t += fmt::format("  {:<14} {:.6g} +- {:.3g}\n", names[i], values[i], r.std_error[static_cast<std::size_t>(i)]);
+    }
+    return t + "  " + r.note + "\n";
+  };
+  if (!fit.directional) return one("both directions", fit.positive);
+  return one("v > 0", fit.positive) + one("v < 0", fit.negative);
+}
+
 std::string yaml_snippet(const DirectionalFit& fit, std::string_view source) {
   const auto set_yaml = [](const char* name, const FitResult& r, const friction::StribeckSet& s) {
     std::string y = fmt::format("    {}:  # {} points, residual RMS {:.4g} N; {}\n", name, r.points, r.residual_rms, r.note);

@@ -67,6 +67,9 @@ struct DirectionalFit {
 DirectionalFit fit_friction(std::span<const double> velocity, std::span<const double> friction_force,
                             const FitOptions& options, std::string_view source = "data");
 
+// The fitted parameters with their standard errors, one line each, for a terminal.
+std::string summary_text(const DirectionalFit& fit);
+
 // A scenario-ready YAML snippet (friction: model: stribeck ...) with the uncertainties as comments.
 std::string yaml_snippet(const DirectionalFit& fit, std::string_view source);
 
