@@ -132,3 +132,48 @@ TEST(Cli, ListShowsStudiesAndScenarios) {
   EXPECT_NE(ss.str().find("scenarios/mass_lugre_pid.yaml"), std::string::npos);
   fs::remove_all(dir);
 }
+
+// ---- seed 000: feed-drive studies and `frictionlab identify` ------------------------------------
+TEST(Cli, ReproduceFeedDriveStudiesQuick) {
+  const fs::path dir = scratch("feeddrive");
+  const auto r = cli("reproduce feeddrive feeddrive-ident --quick --quiet --jobs 2 --out " + (dir / "o").string(), dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* f : {"feeddrive/report.md", "feeddrive/results.json", "feeddrive/errors_smc.png",
+                        "feeddrive/path_magnified.svg", "feeddrive/adaptive_gain.png", "feeddrive-ident/report.md",
+                        "feeddrive-ident/results.json", "feeddrive-ident/fit_paper_encoder.png"})
+    EXPECT_TRUE(fs::exists(dir / "o" / f)) << f;
+  std::ifstream in(dir / "o" / "feeddrive" / "results.json");
+  const auto j = nlohmann::json::parse(in);
+  bool saw_smcfd = false;
+  for (const auto& c : j["cases"])
+    if (c["case"] == "smcfd") {
+      saw_smcfd = true;
+      EXPECT_TRUE(c["metrics"]["contour_error_mean_um"].is_number());
+      EXPECT_TRUE(c["metrics"]["energy_per_mm_x_J"].is_number());
+    }
+  EXPECT_TRUE(saw_smcfd);
+  fs::remove_all(dir);
+}
+
+TEST(Cli, IdentifyFitsACsvAndNamesBadColumns) {
+  const fs::path dir = scratch("identify");
+  fs::create_directories(dir);
+  {
+    std::ofstream o(dir / "log.csv");
+    o << "v [m/s],F [N]\n";
+    for (double v : {1e-5, 2e-5, 5e-5, 1e-4, 3e-4, 1e-3, 3e-3, 8e-3})
+      for (double s : {1.0, -1.0}) o << s * v << "," << s * (1.25 + 200.0 * v) << "\n";
+  }
+  const fs::path yaml = dir / "friction.yaml";
+  auto r = cli("identify " + (dir / "log.csv").string() + " --velocity v --force F --yaml " + yaml.string(), dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream y(yaml);
+  std::stringstream ys;
+  ys << y.rdbuf();
+  EXPECT_NE(ys.str().find("model: stribeck"), std::string::npos) << ys.str();
+  EXPECT_NE(ys.str().find("not identifiable"), std::string::npos) << "beta1 = beta2 in this log";
+  r = cli("identify " + (dir / "log.csv").string() + " --velocity speed --force F --yaml " + yaml.string(), dir);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("no column 'speed'"), std::string::npos) << r.err;
+  fs::remove_all(dir);
+}

@@ -211,3 +211,25 @@ TEST(FeedDrivePlant, DefaultFrictionIsThePapersStaticCurve) {
   for (double v : {1e-5, 1e-3, 8e-3})
     EXPECT_NEAR(friction::steady_force(d.contact_model(0), v, 0.0), 1.25720 + 227.577 * v, 1e-12);
 }
+
+// Pitfall 5: with Eq. 4 compensating β3 v, the controller's C q̇ is dropped, so C has no effect.
+TEST(FeedDriveControl, ViscousFrictionIsCountedOnce) {
+  const auto a = run(kFd + std::vector<std::string>{"loop.duration=4"});
+  const auto b = run(kFd + std::vector<std::string>{"loop.duration=4", "controller.smc.viscous_x=1e5",
+                                                    "controller.smc.viscous_y=1e5"});
+  EXPECT_EQ(a.at("contour_error_mean_um"), b.at("contour_error_mean_um"));
+  const auto c = run(std::vector<std::string>{"loop.duration=4", "controller.smc.viscous_x=0", "controller.smc.viscous_y=0"});
+  const auto d = run(std::vector<std::string>{"loop.duration=4"});
+  EXPECT_NE(c.at("contour_error_mean_um"), d.at("contour_error_mean_um")) << "without Eq. 4, C acts";
+}
+
+// Eq. 14: Φ = η cosh(k ē) with ē clamped at e_max, and Φ̇ = 0 while clamped.
+TEST(FeedDriveControl, PhiIsClampedAtEmax) {
+  double value = 0, rate = 0;
+  control::SmcContouring::phi(10.0, 5e4, 4e-5, 1e-4, 1e-3, value, rate);
+  EXPECT_DOUBLE_EQ(value, 10.0 * std::cosh(2.0));
+  EXPECT_EQ(rate, 0.0);
+  control::SmcContouring::phi(10.0, 5e4, 4e-5, -1e-5, 1e-3, value, rate);
+  EXPECT_DOUBLE_EQ(value, 10.0 * std::cosh(-0.5));
+  EXPECT_DOUBLE_EQ(rate, 10.0 * 5e4 * std::sinh(-0.5) * 1e-3);
+}

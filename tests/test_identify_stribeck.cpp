@@ -12,6 +12,7 @@
 #include "frictionlab/identify/constant_velocity.hpp"
 #include "frictionlab/identify/csv_log.hpp"
 #include "frictionlab/identify/stribeck_fit.hpp"
+#include "frictionlab/scenario/scenario.hpp"
 
 using namespace frictionlab;
 
@@ -208,4 +209,24 @@ TEST(CsvLog, ReadsNamedColumnsAndReportsErrors) {
   expect_error(bad, cf, "bad.csv:3: column 'force' is 'abc'");
   expect_error(dir / "nonexistent.csv", cf, "cannot open");
   std::filesystem::remove_all(dir);
+}
+
+// The snippet `frictionlab identify` writes loads as a scenario's friction model unchanged.
+TEST(StribeckFit, YamlSnippetIsScenarioReady) {
+  std::vector<double> v, f;
+  synthetic(stribeck_truth(), 0.0, v, f);
+  const auto fit = identify::fit_friction(v, f, {});
+  std::string snippet = identify::yaml_snippet(fit, "test");
+  std::string indented;
+  for (std::size_t i = 0, j; i < snippet.size(); i = j + 1) {
+    j = snippet.find('\n', i);
+    if (j == std::string::npos) j = snippet.size();
+    indented += "    " + snippet.substr(i, j - i) + "\n";
+  }
+  const std::string text = "kind: feeddrive\nplant:\n  x:\n" + indented;
+  const auto s = scenario::load_text(text, "snippet.yaml", {"loop.duration=0.1"});
+  const auto& p = s.parameters["plant"]["x"]["friction"];
+  EXPECT_EQ(p["model"], "stribeck");
+  EXPECT_NEAR(p["stribeck"]["positive"]["beta2"].get<double>(), 1.7, 1e-6);
+  EXPECT_NEAR(p["stribeck"]["positive"]["v_o"].get<double>(), 1e-3, 1e-8);
 }

@@ -320,6 +320,12 @@ std::vector<Case> feeddrive_cases(const Options& o) {
   return cases;
 }
 
+// gnuplot's enhanced text reads '_' as a subscript.
+std::string title_text(std::string s) {
+  std::replace(s.begin(), s.end(), '_', ' ');
+  return s;
+}
+
 std::string num(double x, int d = 3) { return std::isfinite(x) ? fmt::format("{:.{}g}", x, d) : "n/a"; }
 
 void report_feeddrive(const std::vector<CaseResult>& rs, ReportBuilder& rb) {
@@ -422,7 +428,7 @@ void report_feeddrive(const std::vector<CaseResult>& rs, ReportBuilder& rb) {
   }
   {
     report::Figure f;
-    f.title = "Path with the contour error magnified 200x";
+    f.title = "Path with the contour error magnified 50x";
     report::Panel p{"", "x [mm]", "y [mm]", {}};
     p.equal_axes = true;
     std::vector<double> cx, cy;
@@ -438,7 +444,7 @@ void report_feeddrive(const std::vector<CaseResult>& rs, ReportBuilder& rb) {
       std::vector<double> mx, my;
       for (std::size_t i = 0; i < qx.size(); ++i) {
         const double rad = std::hypot(qx[i], qy[i]);
-        const double k = (0.004 + 200.0 * (rad - 0.004)) / rad * 1e3;
+        const double k = (0.004 + 50.0 * (rad - 0.004)) / rad * 1e3;
         mx.push_back(qx[i] * k);
         my.push_back(qy[i] * k);
       }
@@ -447,12 +453,12 @@ void report_feeddrive(const std::vector<CaseResult>& rs, ReportBuilder& rb) {
     f.panels.push_back(std::move(p));
     f.panel_height_px = 700;
     f.width_px = 760;
-    rb.figure("path_magnified", f, "Actual path with its radial error magnified 200 times.");
+    rb.figure("path_magnified", f, "Actual path (encoder positions) with its radial error magnified 50 times.");
   }
   for (const CaseResult* r : {smcfd, asmcfd}) {
     if (!r || !r->ok() || r->outcome.trace.rows() == 0) continue;
     report::Figure f;
-    f.title = fmt::format("Estimated disturbance and compensated friction: {}", r->spec.id);
+    f.title = fmt::format("Estimated disturbance and compensated friction: {}", title_text(r->spec.id));
     const auto [t, dx] = series(*r, "f_d_x");
     f.panels.push_back({"Observer estimate f_d (Eq. 3)", "t [s]", "[N]", {{"X", t, dx}, {"Y", t, series(*r, "f_d_y").second}}});
     f.panels.push_back({"Compensated friction f_f (Eq. 4)", "t [s]", "[N]",
@@ -577,7 +583,7 @@ void report_ident(const std::vector<CaseResult>& rs, ReportBuilder& rb) {
   for (const auto& r : rs) {
     if (!r.ok() || r.outcome.trace.rows() == 0) continue;
     report::Figure f;
-    f.title = fmt::format("Identification of the friction model: {}", r.spec.id);
+    f.title = fmt::format("Identification of the friction model: {}", title_text(r.spec.id));
     const auto& v = r.outcome.trace.column("velocity");
     report::Panel p{"", "velocity [mm/s]", "friction [N]", {}};
     p.series.push_back({"observed (mean observer estimate)", scaled(v, 1e3), r.outcome.trace.column("friction"), "points"});
