@@ -315,7 +315,7 @@ std::vector<Case> feeddrive_cases(const Options& o) {
     std::string label = id;
     std::transform(label.begin(), label.end(), label.begin(), [](unsigned char ch) { return std::toupper(ch); });
     cases.push_back({id + "_stribeck_plant", {{"controller", label}, {"plant", "unmodelled Stribeck effect"}},
-                     "feeddrive_circle", v, false});
+                     "feeddrive_circle", v, id == "smcfd"});
   }
   return cases;
 }
@@ -455,7 +455,7 @@ void report_feeddrive(const std::vector<CaseResult>& rs, ReportBuilder& rb) {
     f.width_px = 760;
     rb.figure("path_magnified", f, "Actual path (encoder positions) with its radial error magnified 50 times.");
   }
-  for (const CaseResult* r : {smcfd, asmcfd}) {
+  for (const CaseResult* r : {smcfd, asmcfd, find_case(rs, "smcfd_stribeck_plant")}) {
     if (!r || !r->ok() || r->outcome.trace.rows() == 0) continue;
     report::Figure f;
     f.title = fmt::format("Estimated disturbance and compensated friction: {}", title_text(r->spec.id));
