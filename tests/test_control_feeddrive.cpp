@@ -233,3 +233,14 @@ TEST(FeedDriveControl, PhiIsClampedAtEmax) {
   EXPECT_DOUBLE_EQ(value, 10.0 * std::cosh(-0.5));
   EXPECT_DOUBLE_EQ(rate, 10.0 * 5e4 * std::sinh(-0.5) * 1e-3);
 }
+
+TEST(FeedDriveControl, ConstructorValidatesNestedParameters) {
+  control::FeedDriveControllerParams p;
+  p.compensator_y.model.positive.beta1 = -1.0;
+  try {
+    control::FeedDriveController c(p, path::PathParams{});
+    FAIL() << "expected InvalidParameter";
+  } catch (const InvalidParameter& e) {
+    EXPECT_NE(std::string(e.what()).find("controller.compensator_y.model.positive.beta1"), std::string::npos) << e.what();
+  }
+}

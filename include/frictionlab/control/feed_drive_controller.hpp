@@ -26,6 +26,7 @@
 #include "frictionlab/control/smc_contouring.hpp"
 #include "frictionlab/control/static_compensator.hpp"
 #include "frictionlab/core/fields.hpp"
+#include "frictionlab/core/validate.hpp"
 #include "frictionlab/estimate/disturbance_observer.hpp"
 #include "frictionlab/path/path.hpp"
 #include "frictionlab/plant/feed_drive.hpp"
@@ -72,9 +73,13 @@ struct FeedDriveControllerParams {
 class FeedDriveController {
  public:
   using InputVector = plant::FeedDrive::InputVector;
+  // Validates every parameter (throws InvalidParameter naming the field); allocates nothing later.
   FeedDriveController(const FeedDriveControllerParams& p, const path::PathParams& path)
       : p_(p), path_(path), smc_(p.smc), observers_{estimate::DisturbanceObserver(p.observer_x),
-                                                     estimate::DisturbanceObserver(p.observer_y)} {}
+                                                     estimate::DisturbanceObserver(p.observer_y)} {
+    validate(p_, "controller");
+    validate(path_, "reference");
+  }
 
   static constexpr std::array<sim::SignalInfo, 20> kSignals{{
       {"r_x", "m"},     {"r_y", "m"},      {"e_tm", "m"},     {"e_nm", "m"},     {"e_tr", "m"},

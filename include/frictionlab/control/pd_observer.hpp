@@ -12,6 +12,7 @@
 #include <cmath>
 
 #include "frictionlab/core/fields.hpp"
+#include "frictionlab/core/validate.hpp"
 #include "frictionlab/core/status.hpp"
 #include "frictionlab/estimate/disturbance_observer.hpp"
 
@@ -42,7 +43,7 @@ struct PdObserverState {
 class PdObserver {
  public:
   using Params = PdObserverParams;
-  explicit PdObserver(const PdObserverParams& p) : p_(p), observer_(p.observer) {}  // throws InvalidParameter
+  explicit PdObserver(const PdObserverParams& p) : p_(p), observer_(p.observer) { validate(p_, "pd"); }  // throws InvalidParameter
 
   // One period: measured position q and the reference (r, ṙ, r̈) at this sample; writes f [N].
   Status step(double q, double r, double r_d1, double r_d2, double period, double& force) noexcept {
