@@ -8,6 +8,7 @@ void register_builtin() {
   static const bool done = [] {
     register_core_kinds();    // src/study/core_study.cpp: mass/inertia + PID + LuGre
     register_seed001();       // src/study/seed001_kinds.cpp
+    register_seed000();       // src/study/seed000.cpp: feed drive (SMC/ASMC) and identification
     return true;
   }();
   (void)done;
