@@ -15,22 +15,10 @@
 #include "frictionlab/study/study.hpp"
 #include "scenario/register_kind.hpp"
 #include "study/builtin.hpp"
-#include "study/sine_reference.hpp"
+#include "frictionlab/control/pid.hpp"
 
 namespace frictionlab::study {
 namespace {
-
-struct PidGains {
-  double kp = 3948.0;   // [N/m]
-  double ki = 24805.0;  // [N/(m s)]
-  double kd = 88.0;     // [N s/m]
-  template <class Self, class V>
-  static void fields(Self& s, V& v) {
-    v("kp", s.kp, Range::nonnegative(), "N/m", "proportional gain");
-    v("ki", s.ki, Range::nonnegative(), "N/(m s)", "integral gain");
-    v("kd", s.kd, Range::nonnegative(), "N s/m", "derivative gain (on the measured error)");
-  }
-};
 
 struct Feedforward {
   bool acceleration = true;  // m r̈
@@ -46,24 +34,24 @@ struct Feedforward {
 
 struct MassPidConfig {
   plant::InertiaParams plant;
-  SineReference reference;
-  PidGains pid;
+  control::SineReference reference;
+  control::PidParams pid;
   Feedforward feedforward;
   sim::LoopParams loop;
   template <class Self, class V>
   static void fields(Self& s, V& v) {
     v("plant", s.plant, "mass (inertia field in kg) with friction");
     v("reference", s.reference, "position reference");
-    v("pid", s.pid, "PID gains");
+    v("pid", s.pid, "PID on the measured error (feedforward_inertia unused: see feedforward)");
     v("feedforward", s.feedforward, "feedforward terms");
     v("loop", s.loop, "simulation loop");
   }
 };
 
-// PID + feedforward, one period per step; noexcept and allocation-free.
+// PID (control::Pid) + feedforward, one period per step; noexcept and allocation-free.
 class MassPidController {
  public:
-  explicit MassPidController(const MassPidConfig& c) : c_(c) {}
+  explicit MassPidController(const MassPidConfig& c) : c_(c), pid_(c.pid) {}
   static constexpr std::array<sim::SignalInfo, 4> kSignals{
       {{"reference", "m"}, {"error", "m"}, {"u_pid", "N"}, {"u_friction_ff", "N"}}};
   std::span<const sim::SignalInfo> signals() const { return kSignals; }
@@ -74,25 +62,23 @@ class MassPidController {
     out[3] = u_ff_;
   }
   Status step(const std::array<double, 1>& y, double t, double period, plant::Inertia::InputVector& u) noexcept {
-    if (!(period > 0.0) || !std::isfinite(y[0])) return Status::kInvalidInput;
+    if (!std::isfinite(y[0])) return Status::kInvalidInput;
     const auto ref = c_.reference.at(t);
     r_ = ref.position;
     e_ = ref.position - y[0];
-    const double de = has_previous_ ? (e_ - previous_error_) / period : 0.0;
-    previous_error_ = e_;
-    has_previous_ = true;
-    integral_ += e_ * period;
-    u_pid_ = c_.pid.kp * e_ + c_.pid.ki * integral_ + c_.pid.kd * de;
     u_ff_ = c_.feedforward.friction ? friction::steady_force(c_.feedforward.model, ref.velocity, t) : 0.0;
     const double u_acc = c_.feedforward.acceleration ? c_.plant.inertia * ref.acceleration : 0.0;
-    u(0) = u_pid_ + u_acc + u_ff_;
-    return Status::kOk;
+    double total = 0.0;
+    const Status st = pid_.step(e_, u_acc + u_ff_, period, total);
+    u_pid_ = total - u_acc - u_ff_;
+    u(0) = total;
+    return st;
   }
 
  private:
   MassPidConfig c_;
-  double integral_ = 0.0, previous_error_ = 0.0, r_ = 0.0, e_ = 0.0, u_pid_ = 0.0, u_ff_ = 0.0;
-  bool has_previous_ = false;
+  control::Pid pid_;
+  double r_ = 0.0, e_ = 0.0, u_pid_ = 0.0, u_ff_ = 0.0;
 };
 
 scenario::Outcome run_mass_pid(const MassPidConfig& c, const scenario::RunOptions&) {
