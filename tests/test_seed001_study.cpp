@@ -64,7 +64,8 @@ TEST(EkbfSim, Rk4IsRefusedAtTheLevelZeroWithAClearMessage) {
 TEST(EkbfSim, FixedStepPathAgreesWithTightCvodeThroughTheLevelZero) {
   const std::vector<std::string> cvode{"loop.integrator.method=cvode", "loop.integrator.rtol=1e-10",
                                        "loop.integrator.atol=1e-12"};
-  for (const std::string comp : {"adaptive_dahl", "kf"}) {
+  // One compensator is enough to check the plant integration (CVODE is the slow part of the suite).
+  for (const std::string comp : {"adaptive_dahl"}) {
     auto sets = std::vector<std::string>{"compensator.type=" + comp};
     const auto exact = run_sim(sets);
     sets.insert(sets.end(), cvode.begin(), cvode.end());

@@ -9,6 +9,8 @@
 // mismatch; the adaptive LuGre takes its nominal model from the injected LuGre friction (the
 // paper: "set to be the same as that of the LuGre model used to inject friction").
 #include <array>
+#include <string>
+#include <vector>
 #include <string_view>
 #include <utility>
 
@@ -93,6 +95,10 @@ using SimConfig = Config<plant::GearTrainParams>; // kind ekbf_sim
 // Run one case (throws InvalidParameter on a bad configuration, e.g. rk4 with a level zero).
 scenario::Outcome run_rig(const RigConfig& c, const scenario::RunOptions& o);
 scenario::Outcome run_sim(const SimConfig& c, const scenario::RunOptions& o);
+
+// A plot series (report/plot.hpp) in one call.
+report::Series make_series(std::string label, std::vector<double> x, std::vector<double> y,
+                           std::string style = "lines");
 
 // Registers the studies ekbf-sim and ekbf-rig (seed001_studies.cpp).
 void register_studies();

@@ -48,14 +48,6 @@ void add_metrics(scenario::Outcome& out, const MetricsConfig& m) {
   out.metrics.emplace_back("rms_u_Nm", metrics::rms(window(tr.column("u"))));
 }
 
-report::Series line(std::string label, const std::vector<double>& x, std::vector<double> y) {
-  report::Series s;
-  s.label = std::move(label);
-  s.x = x;
-  s.y = std::move(y);
-  return s;
-}
-
 report::Panel panel(std::string title, std::string xlabel, std::string ylabel, std::vector<report::Series> series) {
   report::Panel p;
   p.title = std::move(title);
@@ -72,10 +64,10 @@ void add_figures(scenario::Outcome& out) {
   report::Figure f;
   f.title = "Tracking and friction";
   f.panels = {panel("Tracking error", "t [s]", "error [rad]",
-                    {line("true θ_d − θ", t, difference(tr.column("theta_ref"), tr.column("theta"))),
-                     line("measured θ_d − y", t, tr.column("error_measured"))}),
+                    {make_series("true θ_d − θ", t, difference(tr.column("theta_ref"), tr.column("theta"))),
+                     make_series("measured θ_d − y", t, tr.column("error_measured"))}),
               panel("Friction torque", "t [s]", "T_f [N m]",
-                    {line("true", t, tr.column("friction_force")), line("estimate", t, tr.column("friction_estimate"))})};
+                    {make_series("true", t, tr.column("friction_force")), make_series("estimate", t, tr.column("friction_estimate"))})};
   out.figures.emplace_back("tracking", std::move(f));
 }
 
@@ -125,6 +117,15 @@ scenario::Outcome run_any(const Config<PlantParams>& c, const scenario::RunOptio
 }
 
 }  // namespace
+
+report::Series make_series(std::string label, std::vector<double> x, std::vector<double> y, std::string style) {
+  report::Series s;
+  s.label = std::move(label);
+  s.x = std::move(x);
+  s.y = std::move(y);
+  s.style = std::move(style);
+  return s;
+}
 
 scenario::Outcome run_rig(const RigConfig& c, const scenario::RunOptions& o) {
   return run_any<plant::Inertia>(c, o);

@@ -35,15 +35,6 @@ double metric(const std::vector<CaseResult>& results, const std::string& id, con
 }
 std::string sci_or_failed(double x) { return std::isnan(x) ? "failed" : study::fmt_sci(x); }
 
-report::Series series(std::string label, std::vector<double> x, std::vector<double> y, std::string style = "lines") {
-  report::Series s;
-  s.label = std::move(label);
-  s.x = std::move(x);
-  s.y = std::move(y);
-  s.style = std::move(style);
-  return s;
-}
-
 // ---------------------------------------------------------------------------------------------
 // ekbf-sim
 
@@ -133,8 +124,8 @@ report::Figure fig4(const std::vector<CaseResult>& results, const std::string& a
     p.title = title;
     p.xlabel = "t [s]";
     p.ylabel = "T_f [N m]";
-    p.series.push_back(series("true", tr.column("t"), tr.column("friction_force")));
-    p.series.push_back(series("estimate", tr.column("t"), tr.column("friction_estimate")));
+    p.series.push_back(make_series("true", tr.column("t"), tr.column("friction_force")));
+    p.series.push_back(make_series("estimate", tr.column("t"), tr.column("friction_estimate")));
     f.panels.push_back(std::move(p));
   }
   return f;
@@ -364,8 +355,8 @@ void rig_report(const std::vector<CaseResult>& results, ReportBuilder& rb) {
                           fmt::format("{} ({} – {})", sci_or_failed(sm.mean), sci_or_failed(sm.min), sci_or_failed(sm.max)),
                           std::string(c.id) == "pid" ? "—" : study::fmt_percent(study::percent_change(base, st.mean))});
       }
-      p.series.push_back(series("true error", xt, yt, "points"));
-      p.series.push_back(series("encoder-measured error", xm, ym, "points"));
+      p.series.push_back(make_series("true error", xt, yt, "points"));
+      p.series.push_back(make_series("encoder-measured error", xm, ym, "points"));
       fig.panels.push_back(std::move(p));
     }
     rb.figure("fig3_" + cond, fig, fmt::format("Like Fig. 3 ({}): RMS error per trial and compensator.", cond));

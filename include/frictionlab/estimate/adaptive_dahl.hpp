@@ -79,12 +79,11 @@ class AdaptiveDahl {
   Status step(const Sample& s, double period, double& friction_estimate) noexcept {
     Status st = Status::kOk;
     if (!initialised_) {
-      Vector<kStates> x0 = Vector<kStates>::Zero();
-      x0.template head<Body::kStates>() = body_.at_rest(s.angle);
+      Vector<kStates> x0;
+      Matrix<kStates, kStates> p0;
+      initial_estimate<Body, kStates>(body_, s.angle, p_.filter.measurement_variance, p_.initial_velocity_variance,
+                                      p_.initial_friction_variance, x0, p0);
       x0(kCoulomb) = p_.initial_coulomb;
-      Matrix<kStates, kStates> p0 = Matrix<kStates, kStates>::Zero();
-      for (int i = 0; i < Body::kStates; ++i) p0(i, i) = i % 2 == 0 ? p_.filter.measurement_variance : p_.initial_velocity_variance;
-      p0(kFriction, kFriction) = p0(kCoulomb, kCoulomb) = p_.initial_friction_variance;
       filter_.reset(x0, p0, s.angle);
       initialised_ = true;
     } else {

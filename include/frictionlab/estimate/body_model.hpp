@@ -55,4 +55,17 @@ struct TwoBody {
   double total_inertia() const noexcept { return motor_inertia + load_inertia; }
 };
 
+// Initial estimate of a filter whose state is [x_m of the body, extra states...]: the body at rest
+// at the measured angle; P0 diagonal with R on the angles, velocity_variance on the velocities and
+// extra_variance on the appended (friction) states.
+template <class Body, int N>
+void initial_estimate(const Body& body, double angle, double measurement_variance, double velocity_variance,
+                      double extra_variance, Vector<N>& x0, Matrix<N, N>& p0) noexcept {
+  x0 = Vector<N>::Zero();
+  x0.template head<Body::kStates>() = body.at_rest(angle);
+  p0 = Matrix<N, N>::Zero();
+  for (int i = 0; i < Body::kStates; ++i) p0(i, i) = i % 2 == 0 ? measurement_variance : velocity_variance;
+  for (int i = Body::kStates; i < N; ++i) p0(i, i) = extra_variance;
+}
+
 }  // namespace frictionlab::estimate
