@@ -244,3 +244,18 @@ TEST(FeedDriveControl, ConstructorValidatesNestedParameters) {
     EXPECT_NE(std::string(e.what()).find("controller.compensator_y.model.positive.beta1"), std::string::npos) << e.what();
   }
 }
+
+// In closed loop on a non-circular path the time-shifted estimate the controller uses stays
+// close to the exact contour error (pitfall 1), far closer than Eq. 8's normal error.
+TEST(FeedDriveControl, FigureEightEstimateTracksExactContourError) {
+  const std::vector<std::string> smc{"controller.friction_compensation=false", "controller.disturbance_observer=false",
+                                     "loop.duration=20"};
+  scenario::Scenario s = scenario::load("feeddrive_figure_eight", smc);
+  scenario::Outcome o = s.run(scenario::RunOptions{});
+  ASSERT_TRUE(o.run.ok) << o.run.message;
+  std::map<std::string, double> m(o.metrics.begin(), o.metrics.end());
+  std::printf("figure-eight SMC: max contour error %.3g um; max |e_nm - exact| %.3g um, max |e_nr - exact| %.3g um\n",
+              m.at("contour_error_max_um"), m.at("estimate_error_max_um"), m.at("eq8_error_max_um"));
+  EXPECT_GT(m.at("contour_error_max_um"), 5.0) << "errors large enough for the estimate to matter";
+  EXPECT_LT(m.at("estimate_error_max_um"), 0.01 * m.at("eq8_error_max_um"));
+}

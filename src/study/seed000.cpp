@@ -142,7 +142,8 @@ scenario::Outcome run_feeddrive(const FeedDriveConfig& cfg, const scenario::RunO
   f.title = "Feed drive: errors, forces and gain";
   f.panels.push_back({"Tracking errors", "t [s]", "[um]",
                       {{"e_x", t, difference(qx, win("r_x"), 1e6)}, {"e_y", t, difference(qy, win("r_y"), 1e6)}}});
-  f.panels.push_back({"Contour error (Eq. 21)", "t [s]", "[um]", {{"e_c", t, scaled(ec, 1e6)}}});
+  f.panels.push_back({c.reference.kind == path::Kind::kArc ? "Contour error (Eq. 21)" : "Contour error (exact distance)",
+                      "t [s]", "[um]", {{"e_c", t, scaled(ec, 1e6)}}});
   f.panels.push_back({"Input forces", "t [s]", "[N]", {{"f_x", t, fx}, {"f_y", t, fy}}});
   f.panels.push_back({"Adaptive gain", "t [s]", "[1/s]", {{"K_c_t", t, win("K_c_t")}, {"K_c_n", t, win("K_c_n")}}});
   o.figures.emplace_back("signals", std::move(f));
