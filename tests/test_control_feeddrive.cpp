@@ -259,3 +259,14 @@ TEST(FeedDriveControl, FigureEightEstimateTracksExactContourError) {
   EXPECT_GT(m.at("contour_error_max_um"), 5.0) << "errors large enough for the estimate to matter";
   EXPECT_LT(m.at("estimate_error_max_um"), 0.01 * m.at("eq8_error_max_um"));
 }
+
+// Pitfall 9: with motor constants the electrical energy (copper loss + mechanical power, no
+// regeneration) is reported; without them it is absent (NaN).
+TEST(FeedDriveControl, ElectricalEnergyOnlyWithMotorConstants) {
+  const auto none = run({"loop.duration=4"});
+  EXPECT_TRUE(std::isnan(none.at("electrical_energy_x_J")));
+  const auto with = run({"loop.duration=4", "motor_x.force_constant=10", "motor_x.resistance=2"});
+  EXPECT_GT(with.at("electrical_energy_x_J"), 0.0);
+  EXPECT_TRUE(std::isnan(with.at("electrical_energy_y_J")));
+  EXPECT_EQ(with.at("energy_x_J"), none.at("energy_x_J"));
+}

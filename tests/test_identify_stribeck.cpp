@@ -230,3 +230,15 @@ TEST(StribeckFit, YamlSnippetIsScenarioReady) {
   EXPECT_NEAR(p["stribeck"]["positive"]["beta2"].get<double>(), 1.7, 1e-6);
   EXPECT_NEAR(p["stribeck"]["positive"]["v_o"].get<double>(), 1e-3, 1e-8);
 }
+
+// A flat curve whose two slowest speeds read low (as encoder noise makes them, dithering through
+// zero velocity) must not be turned into a Stribeck effect with γ on its search bound.
+TEST(StribeckFit, BiasedSlowPointsAreNotAStribeckEffect) {
+  friction::StribeckSet flat{1.2572, 1.2572, 227.577, 2.0, 1e-3};
+  std::vector<double> v, f;
+  synthetic(flat, 1e-4, v, f);
+  for (std::size_t i = 0; i < 4; ++i) f[i] *= 0.8;  // 0.01 and 0.02 mm/s, both directions
+  const auto r = identify::fit_stribeck(v, f, {});
+  std::printf("biased slow points: identifiable %d, z %.3g; %s\n", r.stribeck_identifiable, r.z_stribeck, r.note.c_str());
+  EXPECT_FALSE(r.stribeck_identifiable) << r.note;
+}

@@ -17,6 +17,8 @@ namespace frictionlab::identify {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// Search box of the nonlinear parameters: γ in [0.2, 10], v_o within 100x of the data's speeds.
+constexpr double kGammaMin = 0.2, kGammaMax = 10.0, kVoSpan = 100.0;
 
 // p = [β1, β2, β3, γ, ln v_o]
 friction::StribeckSet to_set(const double* p) {
@@ -101,10 +103,10 @@ FullFit solve_full(const Points& pts, std::array<double, 5> start) {
   }
   problem.SetParameterLowerBound(p, 0, 0.0);
   problem.SetParameterLowerBound(p, 1, 0.0);
-  problem.SetParameterLowerBound(p, 3, 0.2);
-  problem.SetParameterUpperBound(p, 3, 10.0);
-  problem.SetParameterLowerBound(p, 4, std::log(vmin * 1e-2));
-  problem.SetParameterUpperBound(p, 4, std::log(vmax * 1e2));
+  problem.SetParameterLowerBound(p, 3, kGammaMin);
+  problem.SetParameterUpperBound(p, 3, kGammaMax);
+  problem.SetParameterLowerBound(p, 4, std::log(vmin / kVoSpan));
+  problem.SetParameterUpperBound(p, 4, std::log(vmax * kVoSpan));
   ceres::Solver::Options options;
   options.linear_solver_type = ceres::DENSE_QR;
   options.max_num_iterations = 200;
@@ -164,6 +166,7 @@ FitResult fit_stribeck(std::span<const double> velocity, std::span<const double>
   const Points pts = usable(velocity, friction_force, source);
   FitResult reduced = fit_reduced(pts);
   if (pts.v.size() < 6) {
+    reduced.reason = FitResult::Reason::kTooFewPoints;
     reduced.note = fmt::format("{} points: too few for the 5-parameter fit; beta2 = beta1 assumed, gamma and v_o "
                                "not identifiable",
                                pts.v.size());
@@ -212,20 +215,38 @@ FitResult fit_stribeck(std::span<const double> velocity, std::span<const double>
   full.z_stribeck = var_diff > 0 ? std::fabs(full.set.beta2 - full.set.beta1) / std::sqrt(var_diff)
                                  : std::numeric_limits<double>::infinity();
   const double rel_gamma = full.std_error[3] / full.set.gamma, rel_vo = full.std_error[4] / full.set.v_o;
+  const auto at = [](double x, double bound) { return std::fabs(x - bound) <= 1e-6 * std::fabs(bound); };
+  const double vmin = speeds.front(), vmax = speeds.back();
   std::string why;
-  if (!(condition <= options.max_condition)) why = fmt::format("J^T J is singular (condition {:.3g})", condition);
-  else if (!(full.z_stribeck >= options.identifiability_z))
+  FitResult::Reason reason = FitResult::Reason::kNone;
+  using Reason = FitResult::Reason;
+  // Checked in this order. An optimum on the edge of the search box is not a stationary point:
+  // its covariance means nothing, and its "Stribeck term" is usually a few biased slow points.
+  if (!(full.z_stribeck >= options.identifiability_z)) {
     why = fmt::format("the Stribeck drop beta2 - beta1 = {:.4g} is within {:.2f} standard errors of zero (need {})",
                       full.set.beta2 - full.set.beta1, full.z_stribeck, options.identifiability_z);
-  else if (!(rel_gamma <= options.max_relative_std) || !(rel_vo <= options.max_relative_std))
+    reason = Reason::kDropNotResolved;
+  } else if (at(full.set.gamma, kGammaMin) || at(full.set.gamma, kGammaMax)) {
+    why = fmt::format("gamma ended on its search bound {:.3g} (allowed [{}, {}])", full.set.gamma, kGammaMin, kGammaMax);
+    reason = Reason::kOnBound;
+  } else if (at(full.set.v_o, vmin / kVoSpan) || at(full.set.v_o, vmax * kVoSpan)) {
+    why = fmt::format("v_o ended on its search bound {:.3g} m/s", full.set.v_o);
+    reason = Reason::kOnBound;
+  } else if (!(condition <= options.max_condition)) {
+    why = fmt::format("J^T J is singular (condition {:.3g})", condition);
+    reason = Reason::kSingular;
+  } else if (!(rel_gamma <= options.max_relative_std) || !(rel_vo <= options.max_relative_std)) {
     why = fmt::format("relative standard errors gamma {:.3g}, v_o {:.3g} exceed {}", rel_gamma, rel_vo,
                       options.max_relative_std);
+    reason = Reason::kUncertain;
+  }
   if (why.empty()) {
     full.stribeck_identifiable = true;
     full.note = fmt::format("Stribeck term resolved: (beta2 - beta1)/sd = {:.1f}", full.z_stribeck);
     return full;
   }
   reduced.z_stribeck = full.z_stribeck;
+  reduced.reason = reason;
   reduced.note = "gamma and v_o not identifiable: " + why + "; reporting beta2 = beta1";
   return reduced;
 }

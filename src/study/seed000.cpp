@@ -31,8 +31,21 @@ sim::LoopParams feeddrive_loop() {
   return lp;
 }
 
+// Motor constants for the electrical energy variant (pitfall 9); the paper gives none, so the
+// default resistance 0 means "not computed".
+struct AxisMotor {
+  double force_constant = 1.0;  // k_f [N/A] (force per current at the table)
+  double resistance = 0.0;      // R [Ω], 0 = no electrical energy reported
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v("force_constant", s.force_constant, Range::positive(), "N/A", "force per motor current at the table");
+    v("resistance", s.resistance, Range::nonnegative(), "ohm", "winding resistance (0 = no electrical energy)");
+  }
+};
+
 struct FeedDriveConfig {
   plant::FeedDriveParams plant;
+  AxisMotor motor_x, motor_y;
   path::PathParams reference;
   bool start_on_path = true;  // the table starts at rest at r(0)
   control::FeedDriveControllerParams controller;
@@ -42,6 +55,8 @@ struct FeedDriveConfig {
   template <class Self, class V>
   static void fields(Self& s, V& v) {
     v("plant", s.plant, "biaxial feed drive");
+    v("motor_x", s.motor_x, "X motor constants (electrical energy)");
+    v("motor_y", s.motor_y, "Y motor constants (electrical energy)");
     v("reference", s.reference, "reference path (Eq. 20: arc of 4 mm at pi/10 rad/s)");
     v("start_on_path", s.start_on_path, "start the table at rest at r(0)");
     v("controller", s.controller, "SMC / ASMC + Eq. 4 compensator + observer (Eq. 5)");
@@ -103,6 +118,10 @@ scenario::Outcome run_feeddrive(const FeedDriveConfig& cfg, const scenario::RunO
   const auto fx = win("f_x"), fy = win("f_y"), vx = win("v_x"), vy = win("v_y");
   const double dist_x = metrics::distance(t, vx), dist_y = metrics::distance(t, vy);
   const double ex = metrics::mechanical_energy(t, fx, vx), ey = metrics::mechanical_energy(t, fy, vy);
+  const auto electrical = [&](const AxisMotor& m, const std::vector<double>& f, const std::vector<double>& v) {
+    return m.resistance > 0.0 ? metrics::electrical_energy(t, f, v, {m.force_constant, m.resistance})
+                              : std::numeric_limits<double>::quiet_NaN();
+  };
   // Estimate quality along the run: e_nm and e_nr against the signed exact contour error.
   std::vector<double> est_err, eq8_err;
   {
@@ -125,6 +144,8 @@ scenario::Outcome run_feeddrive(const FeedDriveConfig& cfg, const scenario::RunO
       {"energy_y_J", ey},
       {"distance_x_mm", 1e3 * dist_x},
       {"distance_y_mm", 1e3 * dist_y},
+      {"electrical_energy_x_J", electrical(c.motor_x, fx, vx)},
+      {"electrical_energy_y_J", electrical(c.motor_y, fy, vy)},
       {"energy_per_mm_x_J", ex / (1e3 * dist_x)},
       {"energy_per_mm_y_J", ey / (1e3 * dist_y)},
       {"control_std_x_N", metrics::std_dev(fx)},
@@ -216,6 +237,7 @@ scenario::Outcome run_feeddrive_ident(const FeedDriveIdentConfig& c, const scena
       {"gamma", r.set.gamma},            {"gamma_std", r.std_error[3]},
       {"v_o_m_per_s", r.set.v_o},        {"v_o_std_m_per_s", r.std_error[4]},
       {"stribeck_identifiable", r.stribeck_identifiable ? 1.0 : 0.0},
+      {"not_identifiable_reason", static_cast<double>(r.reason)},
       {"z_stribeck", r.z_stribeck},      {"residual_rms_N", r.residual_rms},
       {"points", static_cast<double>(r.points)},
       {"true_beta1_N", truth.beta1},     {"true_beta2_N", truth.beta2},
@@ -543,6 +565,19 @@ std::string with_std(double v, double s, int d = 5) {
   return std::isfinite(s) ? fmt::format("{:.{}g} ± {:.2g}", v, d, s) : num(v, d);
 }
 
+std::string reason_text(double code, double z) {
+  using R = identify::FitResult::Reason;
+  switch (static_cast<R>(static_cast<int>(code))) {
+    case R::kTooFewPoints: return "too few points";
+    case R::kOnBound: return "fit on a search bound";
+    case R::kSingular: return "singular J^T J";
+    case R::kDropNotResolved: return fmt::format("z = {:.2g} < 3", z);
+    case R::kUncertain: return "std too large";
+    case R::kNone: break;
+  }
+  return "?";
+}
+
 void report_ident(const std::vector<CaseResult>& rs, ReportBuilder& rb) {
   rb.markdown(
       "Seed 000 Sec. II in simulation: the X axis is driven at the paper's 25 constant speeds (0.01 ... 8 mm/s) in "
@@ -568,7 +603,7 @@ void report_ident(const std::vector<CaseResult>& rs, ReportBuilder& rb) {
          with_std(r.metric("beta2_N"), r.metric("beta2_std_N")),
          with_std(r.metric("beta3_Ns_per_m"), r.metric("beta3_std_Ns_per_m")),
          id ? with_std(r.metric("gamma"), r.metric("gamma_std"), 4)
-            : fmt::format("not identifiable (z = {:.2g})", r.metric("z_stribeck")),
+            : fmt::format("not identifiable ({})", reason_text(r.metric("not_identifiable_reason"), r.metric("z_stribeck"))),
          id ? with_std(1e3 * r.metric("v_o_m_per_s"), 1e3 * r.metric("v_o_std_m_per_s"), 4) : "not identifiable",
          fmt::format("{}, {}, {}, {}, {}", num(r.metric("true_beta1_N"), 5), num(r.metric("true_beta2_N"), 5),
                      num(r.metric("true_beta3_Ns_per_m"), 6), num(r.metric("true_gamma")),
@@ -577,7 +612,8 @@ void report_ident(const std::vector<CaseResult>& rs, ReportBuilder& rb) {
          num(1e3 * r.metric("residual_rms_N"))});
   }
   t.note = "z = |beta2 - beta1| / sd(beta2 - beta1) of the 5-parameter fit; gamma and v_o are reported only for "
-           "z >= 3 with relative standard errors <= 0.5. "
+           "z >= 3, relative standard errors <= 0.5 and an optimum inside the search box (gamma in [0.2, 10], v_o "
+           "within 100x of the speeds). "
            "Paper (real table, X axis): beta1 = beta2 = 1257.20 'N', beta3 = 227.577 'Ns/mm', i.e. 1.25720 N and "
            "227.577 N s/m in SI under our reading of its units; Stribeck effect not visible, assumed zero.";
   rb.table(t);

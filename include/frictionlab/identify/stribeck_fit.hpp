@@ -11,8 +11,9 @@
 //
 // Identifiability (pitfall 11): γ and v_o only matter through the Stribeck term (β2 − β1). The fit
 // is reported `stribeck_identifiable` only when (a) JᵀJ is well conditioned, (b) the Stribeck
-// drop is resolved, z = |β2 − β1| / σ(β2 − β1) >= identifiability_z, and (c) γ and v_o have
-// relative standard errors <= max_relative_std. Otherwise the reduced model β2 = β1
+// drop is resolved, z = |β2 − β1| / σ(β2 − β1) >= identifiability_z, (c) γ and v_o have
+// relative standard errors <= max_relative_std, and (d) neither γ (searched in [0.2, 10]) nor v_o
+// (within 100x of the data's speeds) ends on its search bound. Otherwise the reduced model β2 = β1
 // (f = β1 sgn v + β3 v, linear least squares) is reported, γ and v_o are NaN, and `note` says
 // why. Points with v = 0 are not used (sgn(0) carries no information about the curve).
 #include <array>
@@ -51,6 +52,8 @@ struct FitResult {
   double residual_rms = 0.0;      // [N]
   int points = 0;
   std::string note;               // why γ, v_o are or are not reported
+  // Which test failed when !stribeck_identifiable (kNone when identifiable).
+  enum class Reason { kNone, kTooFewPoints, kOnBound, kSingular, kDropNotResolved, kUncertain } reason = Reason::kNone;
 };
 
 // Throws InvalidParameter naming `source` when fewer than 3 points with v != 0 remain, or a value
