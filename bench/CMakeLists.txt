@@ -1,1 +1,24 @@
-add_custom_target(frictionlab_bench_placeholder)
+# Benchmarks (Google Benchmark): per-period component costs with worst cases, plant integration
+# per simulated second, whole study cases beside their flat baselines. docs/performance.md says
+# how to read them; scripts/performance.py runs them and regenerates that page.
+find_package(benchmark REQUIRED)
+
+add_executable(frictionlab_bench
+  bench_main.cpp harness.cpp bench_friction.cpp bench_plant.cpp bench_components.cpp bench_cases.cpp
+  flat/flat_core.cpp)
+target_include_directories(frictionlab_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(frictionlab_bench PRIVATE frictionlab::frictionlab benchmark::benchmark frictionlab_warnings)
+
+# Work-precision: error against the tight CVODE reference versus cost, per LuGre case.
+add_executable(frictionlab_work_precision work_precision.cpp)
+target_link_libraries(frictionlab_work_precision PRIVATE frictionlab::frictionlab frictionlab_warnings)
+
+# CI smoke: every benchmark must run (briefly) and every flat baseline must match frictionlab.
+# Never a timing gate: nothing here compares a time with a threshold.
+if(FRICTIONLAB_BUILD_TESTS)
+  add_test(NAME bench_smoke
+           COMMAND frictionlab_bench --benchmark_min_time=0.0001 --benchmark_filter=-BM_plant_second/.*/cvode)
+  set_tests_properties(bench_smoke PROPERTIES LABELS bench-smoke TIMEOUT 300)
+  add_test(NAME work_precision_smoke COMMAND frictionlab_work_precision --quick --reps 1)
+  set_tests_properties(work_precision_smoke PROPERTIES LABELS bench-smoke TIMEOUT 300)
+endif()

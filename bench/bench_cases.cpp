@@ -1,0 +1,58 @@
+// Whole study cases as `frictionlab reproduce` runs them (Scenario::run with the study's own
+// trace setting), one benchmark per case of every registered study, beside the flat baselines.
+// `realtime_factor` is simulated seconds per wall-clock second.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "flat/flat.hpp"
+#include "frictionlab/scenario/scenario.hpp"
+#include "frictionlab/study/study.hpp"
+#include "harness.hpp"
+
+namespace frictionlab::bench {
+namespace {
+
+double simulated_seconds(const nlohmann::json& p) {
+  if (p.contains("loop") && p["loop"].contains("duration")) return p["loop"]["duration"].get<double>();
+  return 0.0;
+}
+
+}  // namespace
+
+void register_cases() {
+  static std::vector<std::unique_ptr<scenario::Scenario>> loaded;  // alive while benchmarks run
+  for (const auto& st : study::studies()) {
+    study::Options opts;  // full durations, default settings
+    for (const auto& c : st.cases(opts)) {
+      loaded.push_back(std::make_unique<scenario::Scenario>(scenario::load(c.scenario, c.overrides)));
+      const scenario::Scenario* s = loaded.back().get();
+      const double sim_s = simulated_seconds(s->parameters);
+      scenario::RunOptions ro;
+      ro.keep_trace = c.keep_trace;
+      benchmark::RegisterBenchmark(("BM_case/" + st.name + "/" + c.id).c_str(),
+                                   [s, ro, sim_s](benchmark::State& state) {
+                                     for (auto _ : state) {
+                                       scenario::Outcome o = s->run(ro);
+                                       benchmark::DoNotOptimize(o.metrics.data());
+                                       if (!o.run.ok) state.SkipWithError(o.run.message.c_str());
+                                     }
+                                     state.counters["realtime_factor"] =
+                                         benchmark::Counter(sim_s, benchmark::Counter::kIsIterationInvariantRate);
+                                   })
+          ->Unit(benchmark::kMillisecond);
+    }
+  }
+  for (auto& b : flat_baselines()) {
+    const double sim_s = simulated_seconds(scenario::load("mass_lugre_pid").parameters);
+    benchmark::RegisterBenchmark(("BM_flat/" + b.study + "/" + b.case_id).c_str(),
+                                 [run = b.run, sim_s](benchmark::State& state) {
+                                   for (auto _ : state) benchmark::DoNotOptimize(run());
+                                   state.counters["realtime_factor"] =
+                                       benchmark::Counter(sim_s, benchmark::Counter::kIsIterationInvariantRate);
+                                 })
+        ->Unit(benchmark::kMillisecond);
+  }
+}
+
+}  // namespace frictionlab::bench

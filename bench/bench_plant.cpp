@@ -1,0 +1,113 @@
+// Plant integration: one sub-step, one control period (the default 10 sub-steps, or CVODE), and
+// one simulated second, for each plant and integrator. The input is an open-loop sine torque that
+// makes the LuGre contact stick and slip, so the stiff and the smooth phases are both in the
+// figure. `realtime_factor` is simulated seconds per wall-clock second.
+#include <cmath>
+#include <numbers>
+#include <string>
+#include <utility>
+
+#include "fixtures.hpp"
+#include "frictionlab/sim/integrator.hpp"
+#include "harness.hpp"
+
+namespace frictionlab::bench {
+namespace {
+
+constexpr double kPeriod = 1e-3;  // the core study's control period [s]
+
+template <class Plant>
+struct Drive;  // open-loop input and parameters per plant
+
+template <>
+struct Drive<plant::Inertia> {
+  static plant::InertiaParams params() { return core_mass(); }
+  // 2 N at 0.5 Hz against 1.5 N of stiction: stick, break away, slide, stick again.
+  static plant::Inertia::InputVector input(double t) {
+    return plant::Inertia::InputVector(2.0 * std::sin(2.0 * std::numbers::pi * 0.5 * t));
+  }
+};
+
+sim::IntegratorParams integrator(sim::Method m, int substeps = 10, double rtol = 1e-10, double atol = 1e-12) {
+  sim::IntegratorParams p;
+  p.method = m;
+  p.substeps = substeps;
+  p.rtol = rtol;
+  p.atol = atol;
+  return p;
+}
+
+// One sub-step of a fixed-step scheme (rk4_step or exact_step), h = T / 10.
+template <class Plant>
+using SubStep = void (*)(const Plant&, typename Plant::StateVector&, const typename Plant::InputVector&, double, double);
+
+template <class Plant>
+void BM_substep(benchmark::State& state, SubStep<Plant> step) {
+  const Plant plant(Drive<Plant>::params());
+  auto x = plant.initial_state();
+  const double h = kPeriod / 10;
+  double t = 0.0;
+  run_component(state, [&] {
+    step(plant, x, Drive<Plant>::input(t), t, h);
+    t += h;
+    benchmark::DoNotOptimize(x.data());
+  });
+}
+
+// One control period through sim::PlantIntegrator, as the loop calls it.
+template <class Plant>
+void BM_period(benchmark::State& state, sim::IntegratorParams ip) {
+  const Plant plant(Drive<Plant>::params());
+  sim::PlantIntegrator<Plant> integ(plant, ip);
+  auto x = plant.initial_state();
+  double t = 0.0;
+  run_component(state, [&] {
+    integ.advance(x, Drive<Plant>::input(t), t, kPeriod);
+    t += kPeriod;
+    benchmark::DoNotOptimize(x.data());
+  });
+}
+
+// One simulated second, from rest.
+template <class Plant>
+void BM_plant_second(benchmark::State& state, sim::IntegratorParams ip) {
+  const Plant plant(Drive<Plant>::params());
+  sim::PlantIntegrator<Plant> integ(plant, ip);
+  const int periods = static_cast<int>(std::lround(1.0 / kPeriod));
+  for (auto _ : state) {
+    auto x = plant.initial_state();
+    for (int k = 0; k < periods; ++k) {
+      const double t = k * kPeriod;
+      integ.advance(x, Drive<Plant>::input(t), t, kPeriod);
+    }
+    benchmark::DoNotOptimize(x.data());
+  }
+  state.counters["realtime_factor"] = benchmark::Counter(1.0, benchmark::Counter::kIsIterationInvariantRate);
+}
+
+}  // namespace
+
+// Registered from main (bench_main.cpp) so that each plant adds one line here.
+template <class Plant>
+void register_plant(const std::string& name) {
+  using sim::Method;
+  benchmark::RegisterBenchmark(("BM_substep/" + name + "/rk4").c_str(), BM_substep<Plant>, &sim::rk4_step<Plant>);
+  benchmark::RegisterBenchmark(("BM_substep/" + name + "/exact").c_str(), BM_substep<Plant>, &sim::exact_step<Plant>);
+  const std::pair<const char*, sim::IntegratorParams> per_period[] = {
+      {"rk4_10", integrator(Method::kRk4)}, {"exact_10", integrator(Method::kExact)}, {"cvode_1e-10", integrator(Method::kCvode)}};
+  for (const auto& [label, ip] : per_period)
+    benchmark::RegisterBenchmark(("BM_period/" + name + "/" + label).c_str(), BM_period<Plant>, ip);
+  const std::pair<const char*, sim::IntegratorParams> per_second[] = {
+      {"rk4_10", integrator(Method::kRk4)},
+      {"exact_10", integrator(Method::kExact)},
+      {"exact_1", integrator(Method::kExact, 1)},
+      {"cvode_1e-6", integrator(Method::kCvode, 10, 1e-6, 1e-9)},
+      {"cvode_1e-10", integrator(Method::kCvode)}};
+  for (const auto& [label, ip] : per_second)
+    benchmark::RegisterBenchmark(("BM_plant_second/" + name + "/" + label).c_str(), BM_plant_second<Plant>, ip)
+        ->Unit(benchmark::kMillisecond);
+}
+
+void register_plants() { register_plant<plant::Inertia>("inertia"); }
+
+}  // namespace frictionlab::bench

@@ -1,0 +1,37 @@
+#include "harness.hpp"
+
+#include <cmath>
+#include <numbers>
+
+namespace frictionlab::bench {
+
+double clock_overhead_ns() {
+  static const double overhead = [] {
+    using clock = std::chrono::steady_clock;
+    std::vector<double> ns(20000);
+    for (double& x : ns) {
+      const auto t0 = clock::now();
+      benchmark::ClobberMemory();
+      const auto t1 = clock::now();
+      x = std::chrono::duration<double, std::nano>(t1 - t0).count();
+    }
+    std::nth_element(ns.begin(), ns.begin() + static_cast<std::ptrdiff_t>(ns.size() / 2), ns.end());
+    return ns[ns.size() / 2];
+  }();
+  return overhead;
+}
+
+CallStats summarise(std::vector<double>& ns) {
+  std::sort(ns.begin(), ns.end());
+  const auto at = [&](double q) { return ns[std::min(ns.size() - 1, static_cast<std::size_t>(q * static_cast<double>(ns.size())))]; };
+  return {at(0.5), at(0.999), ns.back()};
+}
+
+InputCycle sine_cycle(double amplitude, int cycles) {
+  std::vector<double> v(1024);
+  for (std::size_t k = 0; k < v.size(); ++k)
+    v[k] = amplitude * std::sin(2.0 * std::numbers::pi * static_cast<double>(cycles) * static_cast<double>(k) / 1024.0);
+  return InputCycle(std::move(v));
+}
+
+}  // namespace frictionlab::bench

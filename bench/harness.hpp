@@ -1,0 +1,75 @@
+#pragma once
+// Worst-case timing for per-period calls. Google Benchmark's own figure is the mean over a long
+// batch; a servo loop cares about the slow calls too, so every component benchmark also times
+// many calls one by one (steady_clock around each call, the clock's own cost subtracted as its
+// median over empty timings) and reports the median, the 99.9th percentile and the maximum as
+// counters (median_ns, p999_ns, max_ns). The maximum includes whatever the shared machine did
+// to us (preemption, interrupts), so p99.9 is the figure to read against the 1 µs target.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstddef>
+#include <vector>
+
+namespace frictionlab::bench {
+
+struct CallStats {
+  double median_ns = 0.0, p999_ns = 0.0, max_ns = 0.0;
+};
+
+// Median cost of an empty timed region [ns]; measured once per process.
+double clock_overhead_ns();
+
+CallStats summarise(std::vector<double>& samples_ns);
+
+// Times `calls` individual invocations of f() (f must keep its results observable).
+template <class F>
+CallStats time_calls(F&& f, std::size_t calls) {
+  using clock = std::chrono::steady_clock;
+  std::vector<double> ns(calls);
+  for (std::size_t i = 0; i < calls; ++i) {
+    const auto t0 = clock::now();
+    f();
+    const auto t1 = clock::now();
+    ns[i] = std::chrono::duration<double, std::nano>(t1 - t0).count();
+  }
+  const double overhead = clock_overhead_ns();
+  for (double& x : ns) x = std::max(0.0, x - overhead);
+  return summarise(ns);
+}
+
+// The benchmark loop (mean) followed by the individually timed pass, reported as counters.
+// The number of individually timed calls follows the benchmark's iteration count (so a smoke
+// run with a tiny --benchmark_min_time stays quick), between 1000 and 200000.
+template <class F>
+void run_component(benchmark::State& state, F&& f) {
+  for (auto _ : state) f();
+  const auto calls = static_cast<std::size_t>(std::clamp<benchmark::IterationCount>(state.iterations(), 1000, 200000));
+  const CallStats s = time_calls(f, calls);
+  state.counters["median_ns"] = s.median_ns;
+  state.counters["p999_ns"] = s.p999_ns;
+  state.counters["max_ns"] = s.max_ns;
+  state.counters["calls_timed"] = static_cast<double>(calls);
+}
+
+// A fixed cycle of inputs, so that a call cannot be hoisted out of the loop and branches see a
+// realistic mix (both signs, sticking and sliding).
+class InputCycle {
+ public:
+  explicit InputCycle(std::vector<double> values) : v_(std::move(values)) {}
+  double next() noexcept {
+    const double x = v_[i_];
+    i_ = (i_ + 1) & (v_.size() - 1);
+    return x;
+  }
+
+ private:
+  std::vector<double> v_;  // size a power of two
+  std::size_t i_ = 0;
+};
+
+// 1024 samples of a * sin(2π k / 1024 * cycles) + small offsets: velocities through zero.
+InputCycle sine_cycle(double amplitude, int cycles = 3);
+
+}  // namespace frictionlab::bench

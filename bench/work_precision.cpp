@@ -1,0 +1,152 @@
+// Work-precision of the plant integrators on the LuGre study cases: for each case and each
+// integrator setting, the error against the tight CVODE reference (rtol 1e-10, atol 1e-12, the
+// project's reference setting) and the cost (median wall time of whole runs).
+//
+// The sensor is made ideal (loop.sensor.resolution=0, noise 0) for this table: with encoder
+// quantisation in the loop, a difference at rounding level can flip one count and the closed loop
+// then carries a full quantum forward, so the table would show the sensor, not the integrator.
+//
+//   frictionlab_work_precision [--quick] [--reps N] [--json FILE]
+// --quick: 1 s of each case and two settings per method (the CI smoke run).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "frictionlab/scenario/scenario.hpp"
+
+using namespace frictionlab;
+
+namespace {
+
+struct LuGreCase {
+  std::string study, case_id, scenario;
+  std::vector<std::string> overrides;
+  std::vector<std::string> compared;  // trace signals whose max |difference| is the error
+  std::string metric;                 // the case's main metric, compared relatively
+};
+
+std::vector<LuGreCase> lugre_cases() {
+  return {
+      {"core-lugre-ff", "pid", "mass_lugre_pid", {}, {"theta"}, "rms_error_m"},
+  };
+}
+
+struct Setting {
+  std::string label;
+  std::vector<std::string> overrides;
+};
+
+std::vector<Setting> settings(bool quick) {
+  std::vector<Setting> s;
+  const std::vector<int> substeps = quick ? std::vector<int>{1, 10} : std::vector<int>{1, 2, 5, 10, 20, 50, 100};
+  for (const char* m : {"rk4", "exact"})
+    for (int n : substeps)
+      s.push_back({fmt::format("{} ×{}", m, n),
+                   {fmt::format("loop.integrator.method={}", m), fmt::format("loop.integrator.substeps={}", n)}});
+  const std::vector<double> rtols = quick ? std::vector<double>{1e-6} : std::vector<double>{1e-4, 1e-6, 1e-8};
+  for (double r : rtols)
+    s.push_back({fmt::format("cvode rtol {:g}", r),
+                 {"loop.integrator.method=cvode", fmt::format("loop.integrator.rtol={:g}", r),
+                  fmt::format("loop.integrator.atol={:g}", r * 1e-2)}});
+  return s;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+double metric(const scenario::Outcome& o, const std::string& name) {
+  for (const auto& [k, v] : o.metrics)
+    if (k == name) return v;
+  return NAN;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  bool quick = false;
+  int reps = 5;
+  std::string json_path;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--quick") quick = true;
+    else if (a == "--reps" && i + 1 < argc) reps = std::max(1, std::atoi(argv[++i]));
+    else if (a == "--json" && i + 1 < argc) json_path = argv[++i];
+    else {
+      std::cerr << "usage: frictionlab_work_precision [--quick] [--reps N] [--json FILE]\n";
+      return 2;
+    }
+  }
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& c : lugre_cases()) {
+    std::vector<std::string> base = c.overrides;
+    base.insert(base.end(), {"loop.sensor.resolution=0", "loop.sensor.noise_std=0"});
+    if (quick) base.push_back("loop.duration=1");
+    auto with = [&](const std::vector<std::string>& extra) {
+      auto v = base;
+      v.insert(v.end(), extra.begin(), extra.end());
+      return v;
+    };
+    const auto reference =
+        scenario::load(c.scenario, with({"loop.integrator.method=cvode", "loop.integrator.rtol=1e-10",
+                                         "loop.integrator.atol=1e-12"}))
+            .run(scenario::RunOptions{});
+    if (!reference.run.ok) {
+      std::cerr << c.study << "/" << c.case_id << ": reference failed: " << reference.run.message << "\n";
+      return 1;
+    }
+    const double ref_metric = metric(reference, c.metric);
+    fmt::print("{}/{} (error: max |Δ| of {} against CVODE rtol 1e-10; {} relative)\n", c.study, c.case_id,
+               fmt::join(c.compared, ", "), c.metric);
+    fmt::print("| integrator | max error | {} rel. error | median run [ms] |\n|---|---|---|---|\n", c.metric);
+    for (const auto& s : settings(quick)) {
+      nlohmann::json row{{"study", c.study}, {"case", c.case_id}, {"integrator", s.label}};
+      scenario::Scenario sc;
+      try {
+        sc = scenario::load(c.scenario, with(s.overrides));
+      } catch (const std::exception& e) {  // refused up front (e.g. rk4 with a level reaching zero)
+        row["refused"] = e.what();
+        fmt::print("| {} | refused: {} | | |\n", s.label, e.what());
+        out.push_back(row);
+        continue;
+      }
+      std::vector<double> ms;
+      scenario::Outcome o;
+      for (int r = 0; r < reps; ++r) {
+        const auto t0 = std::chrono::steady_clock::now();
+        o = sc.run(scenario::RunOptions{});
+        ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      }
+      row["median_ms"] = median(ms);
+      if (!o.run.ok) {
+        row["failed"] = o.run.message;
+        fmt::print("| {} | failed: {} | | {:.2f} |\n", s.label, o.run.message, median(ms));
+        out.push_back(row);
+        continue;
+      }
+      double err = 0.0;
+      for (const auto& name : c.compared) {
+        const auto& a = o.trace.column(name);
+        const auto& b = reference.trace.column(name);
+        for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i) err = std::max(err, std::fabs(a[i] - b[i]));
+      }
+      const double rel = std::fabs(metric(o, c.metric) - ref_metric) / std::fabs(ref_metric);
+      row["max_error"] = err;
+      row["metric_rel_error"] = rel;
+      fmt::print("| {} | {:.3e} | {:.3e} | {:.2f} |\n", s.label, err, rel, median(ms));
+      out.push_back(row);
+    }
+    fmt::print("\n");
+  }
+  if (!json_path.empty()) std::ofstream(json_path) << out.dump(2) << "\n";
+  return 0;
+}
