@@ -22,3 +22,7 @@ if(FRICTIONLAB_BUILD_TESTS)
   add_test(NAME work_precision_smoke COMMAND frictionlab_work_precision --quick --reps 1)
   set_tests_properties(work_precision_smoke PROPERTIES LABELS bench-smoke TIMEOUT 300)
 endif()
+
+# Peak memory of one run (memory follows what is recorded, not the sub-steps).
+add_executable(frictionlab_memory_run memory_run.cpp)
+target_link_libraries(frictionlab_memory_run PRIVATE frictionlab::frictionlab frictionlab_warnings)

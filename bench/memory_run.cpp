@@ -1,0 +1,46 @@
+// Peak memory of one scenario run in its own process: loads a built-in scenario (or file) with
+// overrides, runs it as `frictionlab run` does but writes nothing, and prints the recorded rows
+// and the peak resident set size of this process (VmHWM in /proc/self/status; getrusage's
+// ru_maxrss would also carry the high-water mark of the process that started us). scripts/performance.py runs it with more
+// sub-steps and with more recorded rows, to show that memory follows what is recorded.
+//
+//   frictionlab_memory_run SCENARIO [a.b.c=value ...]
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "frictionlab/scenario/scenario.hpp"
+
+namespace {
+long peak_rss_kB() {
+  std::ifstream in("/proc/self/status");
+  std::string key;
+  long value = -1;
+  while (in >> key) {
+    if (key == "VmHWM:") {
+      in >> value;
+      break;
+    }
+    in.ignore(4096, '\n');
+  }
+  return value;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::cerr << "usage: frictionlab_memory_run SCENARIO [a.b.c=value ...]\n";
+    return 2;
+  }
+  std::vector<std::string> sets(argv + 2, argv + argc);
+  const long before = peak_rss_kB();
+  const auto s = frictionlab::scenario::load(argv[1], sets);
+  const auto o = s.run(frictionlab::scenario::RunOptions{});
+  const long after = peak_rss_kB();
+  fmt::print("{{\"ok\": {}, \"rows\": {}, \"columns\": {}, \"maxrss_kB_before_run\": {}, \"maxrss_kB\": {}}}\n",
+             o.run.ok, o.trace.rows(), o.trace.columns(), before, after);
+  return o.run.ok ? 0 : 1;
+}

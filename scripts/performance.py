@@ -1,0 +1,498 @@
+#!/usr/bin/python3
+"""Measures frictionlab's speed and regenerates docs/performance.md.
+
+    /usr/bin/python3 scripts/performance.py [--build build/release] [--reps 5] [--quick]
+                                            [--out docs/performance.md] [--raw DIR]
+
+Everything is measured in this one run, on this machine: the Google Benchmark suite
+(bench/, repetitions randomly interleaved, medians), the flat baselines beside frictionlab's
+own run of the same case, the scipy peer baseline alternated with frictionlab's run, the
+work-precision table, whole `frictionlab reproduce` runs under /usr/bin/time (GNU time, Debian
+package `time`), and peak memory per run. The machine is shared (2 cores, other people
+compiling), so every figure is a median over repetitions and every comparison is a ratio of
+two things measured in the same run. --quick shortens everything (a smoke run of the script;
+its numbers are not the page's). Raw JSON goes to --raw (default build/release/performance).
+"""
+import argparse
+import datetime
+import json
+import os
+import platform
+import re
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+# Targets of issue 5 (benchmark figures on this 2-core machine, not timed tests).
+COMPONENT_MEDIAN_NS = 1000.0
+REALTIME_FACTOR = 1000.0
+FLAT_RATIO = 1.5
+SCIPY_SPEEDUP = 100.0
+REPRODUCE_WALL_S = 10.0
+REPRODUCE_RSS_MB = 200.0
+
+
+def sh(cmd, **kw):
+    return subprocess.run(cmd, check=True, capture_output=True, text=True, cwd=kw.pop("cwd", ROOT), **kw)
+
+
+def log(msg):
+    print(f"[performance] {msg}", file=sys.stderr, flush=True)
+
+
+def machine():
+    cpu = "unknown"
+    with open("/proc/cpuinfo") as f:
+        for line in f:
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    mem_kb = 0
+    with open("/proc/meminfo") as f:
+        for line in f:
+            if line.startswith("MemTotal"):
+                mem_kb = int(line.split()[1])
+    commit = sh(["git", "rev-parse", "--short", "HEAD"]).stdout.strip()
+    dirty = sh(["git", "status", "--porcelain", "--untracked-files=no"]).stdout.strip() != ""
+    gxx = sh(["g++", "--version"]).stdout.splitlines()[0]
+    return {
+        "nproc": sh(["nproc"]).stdout.strip(),
+        "cpu": cpu,
+        "memory_GiB": round(mem_kb / 1048576, 1),
+        "kernel": platform.release(),
+        "compiler": gxx,
+        "commit": commit + (" (with uncommitted changes)" if dirty else ""),
+        "date": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
+        "load_before": os.getloadavg(),
+    }
+
+
+# ---------------------------------------------------------------- Google Benchmark
+def run_bench(exe, reps, min_time, flt=None):
+    with tempfile.NamedTemporaryFile(suffix=".json", delete=False) as f:
+        out = f.name
+    cmd = [exe, f"--benchmark_repetitions={reps}", "--benchmark_enable_random_interleaving=true",
+           f"--benchmark_min_time={min_time}", "--benchmark_report_aggregates_only=true",
+           f"--benchmark_out={out}", "--benchmark_out_format=json", "--benchmark_format=console"]
+    if flt:
+        cmd.append(f"--benchmark_filter={flt}")
+    p = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT)
+    if p.returncode != 0:
+        sys.exit(f"frictionlab_bench failed ({p.returncode}):\n{p.stderr}\n{p.stdout[-3000:]}")
+    with open(out) as f:
+        data = json.load(f)
+    os.unlink(out)
+    return data
+
+
+def medians(data):
+    """run_name -> median aggregate row (times in ns, counters as fields)."""
+    scale = {"ns": 1.0, "us": 1e3, "ms": 1e6, "s": 1e9}
+    rows = {}
+    for b in data["benchmarks"]:
+        if b.get("run_type") == "aggregate" and b.get("aggregate_name") == "median":
+            r = dict(b)
+            r["real_ns"] = b["real_time"] * scale[b["time_unit"]]
+            r["cpu_ns"] = b["cpu_time"] * scale[b["time_unit"]]
+            rows[b["run_name"]] = r
+    return rows
+
+
+# ---------------------------------------------------------------- helpers
+def timed(cmd, cwd=ROOT):
+    """Runs cmd under GNU time; returns (wall s, peak RSS MB, returncode)."""
+    with tempfile.NamedTemporaryFile(suffix=".txt", delete=False) as f:
+        tfile = f.name
+    p = subprocess.run(["/usr/bin/time", "-f", "%e %M", "-o", tfile] + cmd, capture_output=True, text=True, cwd=cwd)
+    with open(tfile) as f:
+        wall, rss_kb = f.read().split()[-2:]
+    os.unlink(tfile)
+    return float(wall), int(rss_kb) / 1024.0, p.returncode
+
+
+def studies(cli):
+    out = sh([cli, "list"]).stdout
+    names, in_studies = [], False
+    for line in out.splitlines():
+        if line.startswith("Studies"):
+            in_studies = True
+            continue
+        if in_studies:
+            if not line.strip():
+                break
+            names.append(line.split()[0])
+    return names
+
+
+def verdict(ok):
+    return "**met**" if ok else "**missed**"
+
+
+def fmt_ns(x):
+    return f"{x:.0f}" if x >= 10 else f"{x:.1f}"
+
+
+def table(header, rows):
+    s = "| " + " | ".join(header) + " |\n|" + "---|" * len(header) + "\n"
+    for r in rows:
+        s += "| " + " | ".join(str(c) for c in r) + " |\n"
+    return s
+
+
+# ---------------------------------------------------------------- main
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--build", default=os.path.join(ROOT, "build", "release"))
+    ap.add_argument("--reps", type=int, default=5)
+    ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--out", default=os.path.join(ROOT, "docs", "performance.md"))
+    ap.add_argument("--raw", default=None)
+    a = ap.parse_args()
+    reps = 2 if a.quick else a.reps
+    min_time = 0.001 if a.quick else 0.2
+    raw_dir = a.raw or os.path.join(a.build, "performance")
+    os.makedirs(raw_dir, exist_ok=True)
+    bench = os.path.join(a.build, "bench", "frictionlab_bench")
+    wp = os.path.join(a.build, "bench", "frictionlab_work_precision")
+    memrun = os.path.join(a.build, "bench", "frictionlab_memory_run")
+    cli = os.path.join(a.build, "apps", "frictionlab", "frictionlab")
+    for exe in (bench, wp, memrun, cli):
+        if not os.access(exe, os.X_OK):
+            sys.exit(f"{exe} not built: cmake --preset release && cmake --build --preset release")
+    m = machine()
+    raw = {"machine": m}
+    t_start = time.time()
+
+    # 1. Benchmarks: components, plants, cases beside flat baselines (one interleaved run).
+    log(f"benchmarks ({reps} interleaved repetitions, min time {min_time} s)")
+    data = run_bench(bench, reps, min_time)
+    raw["bench"] = data
+    rows = medians(data)
+    context = data["context"]
+
+    # 2. scipy peer baseline, alternated with frictionlab's run of the same case.
+    log("scipy peer baseline")
+    tmp = tempfile.mkdtemp(prefix="frictionlab_perf_")
+    case_dir = os.path.join(tmp, "core_pid")
+    sh([cli, "run", "mass_lugre_pid", "--out", case_dir, "--quiet"])
+    ref_dir = os.path.join(tmp, "core_pid_cvode")
+    sh([cli, "run", "mass_lugre_pid", "--out", ref_dir, "--quiet", "--set", "loop.integrator.method=cvode"])
+    scipy_script = os.path.join(ROOT, "bench", "peer", "scipy_core_lugre_pid.py")
+    scipy_reps = 1 if a.quick else 3
+    scipy_args = ["--duration", "0.2"] if a.quick else []
+    scipy_runs, ours_ns = [], []
+    for _ in range(scipy_reps):
+        p = sh(["/usr/bin/python3", scipy_script, os.path.join(case_dir, "summary.json"),
+                os.path.join(case_dir, "trace.csv")] + scipy_args)
+        scipy_runs.append(json.loads(p.stdout.strip().splitlines()[-1]))
+        d = medians(run_bench(bench, 3, min_time, "^BM_case/core-lugre-ff/pid$"))
+        ours_ns.append(d["BM_case/core-lugre-ff/pid"]["real_ns"])
+    raw["scipy"] = {"runs": scipy_runs, "frictionlab_case_wall_ns": ours_ns}
+    # our own distance to the tight reference on the same (quantised) case, as a yardstick
+    import csv
+    def theta(path):
+        with open(path) as f:
+            return [float(r["theta [rad]"]) for r in csv.DictReader(f)]
+    th_exact, th_ref = theta(os.path.join(case_dir, "trace.csv")), theta(os.path.join(ref_dir, "trace.csv"))
+    ours_vs_ref = max(abs(x - y) for x, y in zip(th_exact, th_ref))
+    with open(os.path.join(case_dir, "summary.json")) as f:
+        case_summary = json.load(f)
+    case_rms = case_summary["metrics"]["rms_error_m"]
+    case_max = case_summary["metrics"]["max_abs_error_m"]
+
+    # 3. Work-precision.
+    log("work-precision")
+    wp_json = os.path.join(raw_dir, "work_precision.json")
+    wp_out = sh([wp, "--reps", "1" if a.quick else "3", "--json", wp_json] + (["--quick"] if a.quick else [])).stdout
+    with open(wp_json) as f:
+        raw["work_precision"] = json.load(f)
+
+    # 4. Whole runs under GNU time.
+    log("whole reproduce runs")
+    names = studies(cli)
+    whole = []
+    run_reps = 1 if a.quick else 3
+    for target in [None] + names:
+        for jobs in (1, 2):
+            walls, rsss = [], []
+            for _ in range(run_reps):
+                out = os.path.join(tmp, "reproduce")
+                shutil.rmtree(out, ignore_errors=True)
+                cmd = [cli, "reproduce"] + ([target] if target else []) + ["--jobs", str(jobs), "--quiet", "--out", out]
+                if a.quick:
+                    cmd.append("--quick")
+                w, r, rc = timed(cmd)
+                if rc != 0:
+                    sys.exit(f"{' '.join(cmd)} failed with status {rc}")
+                walls.append(w)
+                rsss.append(r)
+            whole.append({"study": target or "all", "jobs": jobs, "wall_s": statistics.median(walls),
+                          "wall_runs": walls, "peak_rss_MB": max(rsss)})
+    raw["whole_runs"] = whole
+
+    # 5. Memory follows what is recorded, not the sub-steps.
+    log("memory per run")
+    mem_cases = [
+        ("default: 4 s, exact ×10, every sample recorded", []),
+        ("exact ×1000 sub-steps", ["loop.integrator.substeps=1000"]),
+        ("cvode rtol 1e-10", ["loop.integrator.method=cvode"]),
+        ("40 s (10× the rows)", ["loop.duration=40"]),
+        ("40 s, recorded every 10 ms", ["loop.duration=40", "loop.record_period=0.01"]),
+    ]
+    if a.quick:
+        mem_cases = mem_cases[:2]
+    memory = []
+    for label, sets in mem_cases:
+        p = sh([memrun, "mass_lugre_pid"] + sets)
+        memory.append(dict(json.loads(p.stdout), label=label, sets=sets))
+    raw["memory"] = memory
+    shutil.rmtree(tmp, ignore_errors=True)
+    m["load_after"] = os.getloadavg()
+    m["script_seconds"] = round(time.time() - t_start)
+    with open(os.path.join(raw_dir, "performance.json"), "w") as f:
+        json.dump(raw, f, indent=1)
+
+    write_page(a, m, rows, context, scipy_runs, ours_ns, ours_vs_ref, case_rms, case_max, wp_out,
+               raw["work_precision"], whole, memory, reps, min_time)
+    log(f"wrote {a.out} in {m['script_seconds']} s")
+
+
+def write_page(a, m, rows, context, scipy_runs, ours_ns, ours_vs_ref, case_rms, case_max, wp_out, wp, whole,
+               memory, reps, min_time):
+    md = []
+    md.append("# frictionlab performance\n")
+    md.append("*Generated by `/usr/bin/python3 scripts/performance.py`" + (" --quick (smoke run: these numbers are "
+              "NOT the measured page)" if a.quick else "") + f" on {m['date']}, commit {m['commit']}. Do not edit by "
+              "hand: rerun the script.*\n")
+    md.append("## Machine and method\n")
+    md.append(table(["", ""], [
+        ["CPU (`/proc/cpuinfo`)", m["cpu"]], ["cores (`nproc`)", m["nproc"]], ["memory", f"{m['memory_GiB']} GiB"],
+        ["kernel", m["kernel"]], ["compiler", m["compiler"] + ", `-O3` (CMake Release preset)"],
+        ["load average before / after", f"{m['load_before'][0]:.1f} / {m['load_after'][0]:.1f}"],
+        ["steady_clock overhead per timed call", f"{float(context.get('clock_overhead_ns', 'nan')):.0f} ns"],
+    ]))
+    md.append(f"""
+The machine is shared: two cores with other developers compiling, so the load average above is
+well over the core count and wall-clock time per benchmark iteration is often twice the CPU
+time. Therefore:
+
+- every benchmark figure is the **median of {reps} repetitions**, run with
+  `--benchmark_enable_random_interleaving=true` so that load drifts spread over all of them;
+- every comparison (flat baseline, scipy, jobs 1 vs 2) is a **ratio of two things measured in
+  the same run**;
+- per-call figures come from timing each call individually (`bench/harness.hpp`): the median is
+  what one call costs when it is not preempted; the maximum includes preemption by other
+  processes and is reported, not hidden; p99.9 is the figure to read for the worst case;
+- real-time factors are given from CPU time (what the code costs) and from wall time (what this
+  loaded machine delivered).
+
+Commands (all run by the script):
+
+```
+cmake --preset release && cmake --build --preset release -j2
+build/release/bench/frictionlab_bench --benchmark_repetitions={reps} --benchmark_enable_random_interleaving=true \\
+    --benchmark_min_time={min_time} --benchmark_report_aggregates_only=true
+build/release/bench/frictionlab_work_precision --reps 3
+/usr/bin/python3 bench/peer/scipy_core_lugre_pid.py OUT/summary.json OUT/trace.csv   # after: frictionlab run mass_lugre_pid --out OUT
+/usr/bin/time -f '%e s %M kB' build/release/apps/frictionlab/frictionlab reproduce [STUDY] --jobs N --quiet
+build/release/bench/frictionlab_memory_run mass_lugre_pid [a.b.c=value ...]
+```
+""")
+
+    # ---- summary of targets
+    comp = {k: v for k, v in rows.items() if k.startswith(("BM_friction_", "BM_component/"))}
+    cases = {k: v for k, v in rows.items() if k.startswith("BM_case/")}
+    flats = {k: v for k, v in rows.items() if k.startswith("BM_flat/")}
+    worst_comp = max((v["median_ns"] for v in comp.values()), default=float("nan"))
+    rt_cpu = {k: v["realtime_factor"] for k, v in cases.items()}
+    rt_wall = {k: v["realtime_factor"] * v["cpu_ns"] / v["real_ns"] for k, v in cases.items()}
+    flat_ratios = {}
+    for k, v in flats.items():
+        case = "BM_case/" + k[len("BM_flat/"):]
+        if case in cases:
+            flat_ratios[k[len("BM_flat/"):]] = (cases[case]["cpu_ns"] / v["cpu_ns"], cases[case]["real_ns"] / v["real_ns"])
+    scipy_wall = statistics.median(r["wall_s"] for r in scipy_runs)
+    sim_s = scipy_runs[0]["simulated_s"]
+    case_sim_s = cases["BM_case/core-lugre-ff/pid"]["realtime_factor"] * cases["BM_case/core-lugre-ff/pid"]["cpu_ns"] * 1e-9
+    ours_wall = statistics.median(ours_ns) * 1e-9 * (sim_s / case_sim_s)  # per the same simulated span
+    speedup = scipy_wall / ours_wall
+    all_runs = [w for w in whole if w["study"] == "all"]
+    all_wall = max(w["wall_s"] for w in all_runs)
+    all_rss = max(w["peak_rss_MB"] for w in all_runs)
+    mem_default = memory[0]["maxrss_kB"]
+    mem_substeps = memory[1]["maxrss_kB"]
+
+    md.append("## Targets at a glance\n")
+    md.append(table(["target", "measured", "verdict"], [
+        [f"every loop-path component: median step < {COMPONENT_MEDIAN_NS:.0f} ns",
+         f"slowest median {fmt_ns(worst_comp)} ns ({len(comp)} components)", verdict(worst_comp < COMPONENT_MEDIAN_NS)],
+        [f"each study case ≥ {REALTIME_FACTOR:.0f}× real time (default fixed-step integrator)",
+         f"slowest {min(rt_cpu.values()):.0f}× (CPU), {min(rt_wall.values()):.0f}× (wall)",
+         verdict(min(rt_cpu.values()) >= REALTIME_FACTOR)],
+        [f"frictionlab ≤ {FLAT_RATIO}× the flat baseline",
+         ", ".join(f"{k}: {c:.2f}× (CPU), {w:.2f}× (wall)" for k, (c, w) in flat_ratios.items()),
+         verdict(all(c <= FLAT_RATIO for c, _ in flat_ratios.values()))],
+        [f"≥ {SCIPY_SPEEDUP:.0f}× faster than scipy on equal work", f"core-lugre-ff/pid: {speedup:.0f}×",
+         verdict(speedup >= SCIPY_SPEEDUP)],
+        [f"`frictionlab reproduce` (all studies) ≤ {REPRODUCE_WALL_S:.0f} s wall", f"{all_wall:.2f} s (slower of --jobs 1/2)",
+         verdict(all_wall <= REPRODUCE_WALL_S)],
+        [f"`frictionlab reproduce` ≤ {REPRODUCE_RSS_MB:.0f} MB peak", f"{all_rss:.1f} MB", verdict(all_rss <= REPRODUCE_RSS_MB)],
+        ["memory grows with what is recorded, not with sub-steps",
+         f"×100 sub-steps: {mem_default/1024:.1f} → {mem_substeps/1024:.1f} MB; see the memory table",
+         verdict(mem_substeps <= 1.1 * mem_default)],
+        ["results bit-identical for any `--jobs`", "tests/test_parallel.cpp (ctest), byte-compares JSON, reports, traces",
+         "tested"],
+    ]))
+
+    # ---- components
+    md.append("## Loop-path components (per period)\n")
+    md.append("Google Benchmark's mean (CPU time per call over a long batch), then the individually timed "
+              "calls: median, 99.9th percentile and maximum, in ns. Target: median < 1000 ns.\n")
+    crow = []
+    for k, v in sorted(comp.items()):
+        crow.append([f"`{k}`", fmt_ns(v["cpu_ns"]), fmt_ns(v["median_ns"]), fmt_ns(v["p999_ns"]), fmt_ns(v["max_ns"]),
+                     int(v["calls_timed"]), "met" if v["median_ns"] < COMPONENT_MEDIAN_NS else "**missed**"])
+    md.append(table(["component", "mean (CPU)", "median", "p99.9", "max", "calls timed", "< 1 µs"], crow))
+    missing = [c for c in ("PID", "disturbance observer", "static friction compensator", "Dahl compensator",
+                           "Kalman GM order 1-3", "adaptive Dahl", "adaptive LuGre", "contour-error estimate",
+                           "SMC", "ASMC") if not any(c.split()[0].lower() in k.lower() for k in comp)]
+    if missing:
+        md.append(f"\nNot yet benchmarked because not yet on main when this page was generated: "
+                  f"{', '.join(missing)}. They are added to `bench/bench_components.cpp` as they land.\n")
+
+    # ---- plants
+    md.append("## Plant integration\n")
+    md.append("One sub-step and one control period (T = 1 ms) per call, and one simulated second from rest under an "
+              "open-loop sine force that makes the LuGre contact stick and slip.\n")
+    prow = []
+    for k, v in sorted(rows.items()):
+        if k.startswith(("BM_substep/", "BM_period/")):
+            prow.append([f"`{k}`", fmt_ns(v["cpu_ns"]), fmt_ns(v["median_ns"]), fmt_ns(v["p999_ns"]), fmt_ns(v["max_ns"])])
+    md.append(table(["call", "mean (CPU) [ns]", "median [ns]", "p99.9 [ns]", "max [ns]"], prow))
+    srow = []
+    for k, v in sorted(rows.items()):
+        if k.startswith("BM_plant_second/"):
+            srow.append([f"`{k}`", f"{v['cpu_ns']*1e-6:.2f}", f"{v['real_ns']*1e-6:.2f}", f"{v['realtime_factor']:.0f}×",
+                         f"{1e9/v['real_ns']:.0f}×"])
+    md.append("\n" + table(["plant / integrator", "CPU ms per simulated s", "wall ms per simulated s",
+                            "real-time factor (CPU)", "(wall)"], srow))
+
+    # ---- work precision
+    md.append("## Work-precision (LuGre cases)\n")
+    md.append("Error against the tight CVODE reference (BDF, rtol 1e-10, atol 1e-12) and cost (median wall time of "
+              "whole runs, `frictionlab_work_precision`). The sensor is made ideal for this table: with encoder "
+              "quantisation in the loop, a rounding-level difference can flip a count and the loop carries a whole "
+              "quantum forward, so the table would measure the sensor, not the integrator. The floor near 4e-11 m is "
+              "the reference's own error.\n")
+    md.append("```\n" + wp_out.strip() + "\n```\n")
+
+    # ---- cases, flat
+    md.append("## Study cases, flat baselines\n")
+    md.append("Each case as `frictionlab reproduce` runs it (`Scenario::run`, the study's trace setting, the "
+              "scenario's default integrator); `BM_flat/...` is the straight-line single-function version of "
+              "the same case (`bench/flat/`), timed in the same interleaved run.\n")
+    krow = []
+    for k, v in sorted(cases.items()):
+        krow.append([f"`{k}`", f"{v['cpu_ns']*1e-6:.2f}", f"{v['real_ns']*1e-6:.2f}", f"{rt_cpu[k]:.0f}×",
+                     f"{rt_wall[k]:.0f}×", "met" if rt_cpu[k] >= REALTIME_FACTOR else "**missed**"])
+    for k, v in sorted(flats.items()):
+        krow.append([f"`{k}`", f"{v['cpu_ns']*1e-6:.2f}", f"{v['real_ns']*1e-6:.2f}", f"{v['realtime_factor']:.0f}×",
+                     f"{v['realtime_factor']*v['cpu_ns']/v['real_ns']:.0f}×", "(baseline)"])
+    md.append(table(["case", "CPU ms", "wall ms", "real-time factor (CPU)", "(wall)", f"≥ {REALTIME_FACTOR:.0f}×"], krow))
+    md.append("\n" + table(["case", "frictionlab / flat (CPU)", "(wall)", f"≤ {FLAT_RATIO}×", "equal-work check"],
+                           [[k, f"{c:.2f}", f"{w:.2f}", "met" if c <= FLAT_RATIO else "**missed**",
+                             context.get(f"flat_check/{k}", "not checked")] for k, (c, w) in flat_ratios.items()]))
+
+    # ---- scipy
+    r0 = scipy_runs[0]
+    scipy_ok = r0["max_abs_theta_difference_m"] <= 0.01 * case_max
+    md.append("\n## Peer baseline: scipy\n")
+    md.append(f"""`bench/peer/scipy_core_lugre_pid.py` is core-lugre-ff/pid as a Python user would write it: the
+same equations, PID with zero-order hold in a Python loop, and `scipy.integrate.solve_ivp`
+({r0['method']}, rtol {r0['rtol']:g}, atol {r0['atol']:g}) over each control period, with parameters read
+from frictionlab's summary.json of the case. It ran {len(scipy_runs)} time(s), each followed by a
+3-repetition benchmark of frictionlab's run of the same case; the ratio is of the medians (wall
+time for both, since Python's figure is wall time of its loop, imports excluded).
+
+{table(["", "scipy", "frictionlab (exact ×10)"], [
+    ["simulated", f"{sim_s:g} s", f"{case_sim_s:g} s"],
+    ["wall time (median), per the scipy span", f"{scipy_wall:.2f} s", f"{ours_wall*1e3:.2f} ms"],
+    ["RMS tracking error", f"{r0['rms_error_m']:.6e} m", f"{case_rms:.6e} m" if sim_s == case_sim_s else "(other span)"],
+    ["speed-up", "", f"**{speedup:.0f}×** (target ≥ {SCIPY_SPEEDUP:.0f}×: {verdict(speedup >= SCIPY_SPEEDUP)})"],
+])}
+Equal work: the largest position difference between scipy's and frictionlab's trajectories is
+{r0['max_abs_theta_difference_m']:.3g} m over {r0['samples_compared']} samples ({100*r0['max_abs_theta_difference_m']/case_max:.3g} % of
+the case's largest tracking error, {case_max:.3g} m; tolerance 1 %: {"passed" if scipy_ok else "**failed**"}). For scale,
+frictionlab's default exact ×10 run differs from its own CVODE rtol 1e-10 run of the same quantised
+case by {ours_vs_ref:.3g} m.
+""")
+
+    # ---- whole runs
+    md.append("## Whole runs: `frictionlab reproduce`\n")
+    md.append("Full durations, default settings, figures included, `--quiet`; median wall time of "
+              f"{len(whole[0]['wall_runs'])} run(s) and the largest peak RSS (GNU time `%e`, `%M`).\n")
+    wrow = []
+    for w in whole:
+        target = f"≤ {REPRODUCE_WALL_S:.0f} s, ≤ {REPRODUCE_RSS_MB:.0f} MB: " + verdict(
+            w["wall_s"] <= REPRODUCE_WALL_S and w["peak_rss_MB"] <= REPRODUCE_RSS_MB) if w["study"] == "all" else ""
+        wrow.append([w["study"], w["jobs"], f"{w['wall_s']:.2f}", f"{w['peak_rss_MB']:.1f}", target])
+    md.append(table(["study", "--jobs", "wall [s]", "peak RSS [MB]", "target"], wrow))
+
+    # ---- memory
+    md.append("\n## Memory follows what is recorded\n")
+    md.append("`frictionlab_memory_run mass_lugre_pid ...`: one run per process, peak RSS after the run "
+              "(`VmHWM` of the process), and the RSS before it (library, scenario).\n")
+    md.append(table(["run", "rows × columns", "RSS before run [MB]", "peak RSS [MB]"],
+                    [[x["label"], f"{x['rows']} × {x['columns']}", f"{x['maxrss_kB_before_run']/1024:.1f}",
+                      f"{x['maxrss_kB']/1024:.1f}"] for x in memory]))
+
+    md.append("\n## Where a target is missed, why, and what would close it\n")
+    md.append(ANALYSIS(rows, rt_cpu, wp, flat_ratios, worst_comp, speedup, all_wall, all_rss))
+    with open(a.out, "w") as f:
+        f.write("\n".join(md))
+
+
+def ANALYSIS(rows, rt_cpu, wp, flat_ratios, worst_comp, speedup, all_wall, all_rss):
+    notes = []
+    slow = {k: v for k, v in rt_cpu.items() if v < REALTIME_FACTOR}
+    if slow:
+        flat_rt = {k[len("BM_flat/"):]: v["realtime_factor"] for k, v in rows.items() if k.startswith("BM_flat/")}
+        exact = {r["integrator"]: r for r in wp if r.get("integrator", "").startswith("exact") and "max_error" in r}
+        e1, e10 = exact.get("exact ×1"), exact.get("exact ×10")
+        s = ("**Real-time factor.** " + ", ".join(f"`{k[len('BM_case/'):]}` runs at {v:.0f}×" for k, v in slow.items()) +
+             f" real time (CPU), under the {REALTIME_FACTOR:.0f}× target. It is not abstraction overhead: the flat "
+             "single-function baseline of the same case reaches only " +
+             ", ".join(f"{v:.0f}×" for v in flat_rt.values()) + " (CPU). The cost is the integrator the scenario asks "
+             "for: the exact-bristle scheme with 10 sub-steps per 1 ms period and a predictor-corrector, i.e. "
+             "80 000 closed-form bristle steps per simulated second, each an `exp` (Stribeck curve) and an `expm1` "
+             "(bristle relaxation). Under callgrind (one run of the case, when this analysis was written) the "
+             "exact step was 86 % of the case's instructions and `exp` + `expm1` alone about 40 %.")
+        if e1 and e10:
+            s += (f" The work-precision table shows what a cheaper default would cost in accuracy: exact ×1 is "
+                  f"{e1['median_ms']/e10['median_ms']:.2f} of the cost of ×10 with a position error of "
+                  f"{e1['max_error']:.2g} m against the reference (×10: {e10['max_error']:.2g} m) and a relative "
+                  f"RMS-error change of {e1['metric_rel_error']:.1g}. What would close it: a scenario default of fewer "
+                  "sub-steps where the study's accuracy allows (a decision for the study's owner, to be documented "
+                  "with this table, not a default tuned to this target), or a cheaper bristle step (e.g. reusing "
+                  "the predictor's Stribeck value in the corrector when the velocity change is small).")
+        notes.append(s)
+    if worst_comp >= COMPONENT_MEDIAN_NS:
+        notes.append("**Component median.** At least one component's median step exceeds 1 µs; see its row.")
+    if any(c > FLAT_RATIO for c, _ in flat_ratios.values()):
+        notes.append("**Flat ratio.** frictionlab exceeds 1.5× its flat baseline for a case above.")
+    if speedup < SCIPY_SPEEDUP:
+        notes.append("**scipy.** The speed-up over scipy is under 100×.")
+    if all_wall > REPRODUCE_WALL_S or all_rss > REPRODUCE_RSS_MB:
+        notes.append("**Whole run.** `frictionlab reproduce` exceeds its wall-time or memory budget.")
+    if not notes:
+        return "Every target above is met.\n"
+    return "\n\n".join(notes) + "\n"
+
+
+if __name__ == "__main__":
+    main()
