@@ -134,7 +134,8 @@ def verdict(ok):
 
 
 def fmt_ns(x):
-    return f"{x:.0f}" if x >= 10 else f"{x:.1f}"
+    # individually timed calls resolve ~10 ns once the clock's own cost is subtracted
+    return f"{x:.0f}" if x >= 10 else "< 10"
 
 
 def table(header, rows):
@@ -203,6 +204,7 @@ def main():
     with open(os.path.join(case_dir, "summary.json")) as f:
         case_summary = json.load(f)
     case_rms = case_summary["metrics"]["rms_error_m"]
+    case_duration = case_summary["parameters"]["loop"]["duration"]
     case_max = case_summary["metrics"]["max_abs_error_m"]
 
     # 3. Work-precision.
@@ -257,12 +259,12 @@ def main():
     with open(os.path.join(raw_dir, "performance.json"), "w") as f:
         json.dump(raw, f, indent=1)
 
-    write_page(a, m, rows, context, scipy_runs, ours_ns, ours_vs_ref, case_rms, case_max, wp_out,
+    write_page(a, m, rows, context, scipy_runs, ours_ns, ours_vs_ref, case_rms, case_max, case_duration, wp_out,
                raw["work_precision"], whole, memory, reps, min_time)
     log(f"wrote {a.out} in {m['script_seconds']} s")
 
 
-def write_page(a, m, rows, context, scipy_runs, ours_ns, ours_vs_ref, case_rms, case_max, wp_out, wp, whole,
+def write_page(a, m, rows, context, scipy_runs, ours_ns, ours_vs_ref, case_rms, case_max, case_duration, wp_out, wp, whole,
                memory, reps, min_time):
     md = []
     md.append("# frictionlab performance\n")
@@ -318,7 +320,7 @@ build/release/bench/frictionlab_memory_run mass_lugre_pid [a.b.c=value ...]
             flat_ratios[k[len("BM_flat/"):]] = (cases[case]["cpu_ns"] / v["cpu_ns"], cases[case]["real_ns"] / v["real_ns"])
     scipy_wall = statistics.median(r["wall_s"] for r in scipy_runs)
     sim_s = scipy_runs[0]["simulated_s"]
-    case_sim_s = cases["BM_case/core-lugre-ff/pid"]["realtime_factor"] * cases["BM_case/core-lugre-ff/pid"]["cpu_ns"] * 1e-9
+    case_sim_s = case_duration
     ours_wall = statistics.median(ours_ns) * 1e-9 * (sim_s / case_sim_s)  # per the same simulated span
     speedup = scipy_wall / ours_wall
     all_runs = [w for w in whole if w["study"] == "all"]
@@ -422,7 +424,7 @@ time for both, since Python's figure is wall time of its loop, imports excluded)
 {table(["", "scipy", "frictionlab (exact ×10)"], [
     ["simulated", f"{sim_s:g} s", f"{case_sim_s:g} s"],
     ["wall time (median), per the scipy span", f"{scipy_wall:.2f} s", f"{ours_wall*1e3:.2f} ms"],
-    ["RMS tracking error", f"{r0['rms_error_m']:.6e} m", f"{case_rms:.6e} m" if sim_s == case_sim_s else "(other span)"],
+    ["RMS tracking error", f"{r0['rms_error_m']:.6e} m", f"{case_rms:.6e} m" if abs(sim_s - case_sim_s) < 1e-6 * sim_s else "(other span)"],
     ["speed-up", "", f"**{speedup:.0f}×** (target ≥ {SCIPY_SPEEDUP:.0f}×: {verdict(speedup >= SCIPY_SPEEDUP)})"],
 ])}
 Equal work: the largest position difference between scipy's and frictionlab's trajectories is

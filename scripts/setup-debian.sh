@@ -15,6 +15,7 @@ packages=(
   libbenchmark-dev       # bench/ target
   gnuplot-nox            # PNG and SVG figures
   python3-numpy python3-scipy  # the scipy peer baseline in bench/
+  time                   # GNU /usr/bin/time: wall time and peak memory in scripts/performance.py
 )
 missing=()
 for p in "${packages[@]}"; do
