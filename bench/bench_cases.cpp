@@ -44,9 +44,8 @@ void register_cases() {
     }
   }
   for (auto& b : flat_baselines()) {
-    const double sim_s = simulated_seconds(scenario::load("mass_lugre_pid").parameters);
     benchmark::RegisterBenchmark(("BM_flat/" + b.study + "/" + b.case_id).c_str(),
-                                 [run = b.run, sim_s](benchmark::State& state) {
+                                 [run = b.run, sim_s = b.simulated_seconds](benchmark::State& state) {
                                    for (auto _ : state) benchmark::DoNotOptimize(run());
                                    state.counters["realtime_factor"] =
                                        benchmark::Counter(sim_s, benchmark::Counter::kIsIterationInvariantRate);

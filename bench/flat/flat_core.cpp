@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <memory>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -159,45 +160,25 @@ void run_flat(const Case& c, Trace& tr) {
 }  // namespace
 
 FlatBaseline flat_core_lugre_pid() {
-  const scenario::Scenario s = scenario::load("mass_lugre_pid");
+  const study::Case spec = find_case("core-lugre-ff", "pid");
+  const scenario::Scenario s = scenario::load(spec.scenario, spec.overrides);
   const Case c = from_parameters(s.parameters);
   FlatBaseline b;
   b.study = "core-lugre-ff";
-  b.case_id = "pid";
+  b.case_id = spec.id;
+  b.simulated_seconds = c.duration;
   b.run = [c, tr = std::make_shared<Trace>()] {
     run_flat(c, *tr);
     return tr->rms_error;
   };
-  b.check = [s, c](std::string& report) {
+  b.check = [s, c, keep = spec.keep_trace](std::string& report) {
     Trace tr;
     run_flat(c, tr);
-    const scenario::Outcome o = s.run(scenario::RunOptions{});
-    const auto& theta = o.trace.column("theta");
-    if (theta.size() != tr.theta.size()) {
-      report = fmt::format("row counts differ: frictionlab {}, flat {}", theta.size(), tr.theta.size());
-      return false;
-    }
-    double max_dtheta = 0, max_theta = 0;
-    std::size_t differing = 0;
-    for (std::size_t i = 0; i < theta.size(); ++i) {
-      max_dtheta = std::max(max_dtheta, std::fabs(theta[i] - tr.theta[i]));
-      max_theta = std::max(max_theta, std::fabs(theta[i]));
-      differing += theta[i] != tr.theta[i];
-    }
-    double rms_fl = 0;
-    for (const auto& [k, v] : o.metrics)
-      if (k == "rms_error_m") rms_fl = v;
-    // Same equations in the same order should agree to rounding; 1e-12 of the amplitude allows
-    // for a compiler's different contraction of the straight-line code, nothing more.
-    const double tol = 1e-12 * max_theta;
-    report = fmt::format("max|Δθ| = {:.3g} m over {} samples ({} not bit-identical; tolerance {:.3g} m); RMS error "
-                         "frictionlab {:.6e} m, flat {:.6e} m",
-                         max_dtheta, theta.size(), differing, tol, rms_fl, tr.rms_error);
-    return max_dtheta <= tol && std::fabs(rms_fl - tr.rms_error) <= 1e-9 * rms_fl;
+    scenario::RunOptions ro;
+    ro.keep_trace = keep;
+    return compare_trace(s.run(ro), "theta", tr.theta, "rms_error_m", tr.rms_error, report);
   };
   return b;
 }
-
-std::vector<FlatBaseline> flat_baselines() { return {flat_core_lugre_pid()}; }
 
 }  // namespace frictionlab::bench
