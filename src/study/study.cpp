@@ -170,6 +170,10 @@ int reproduce(const std::vector<std::string>& names, const Options& options) {
         results[i].spec = c;
         results[i].parameters = p.scenarios[i].parameters;
         results[i].outcome = p.scenarios[i].run(ro);
+        if (!ro.keep_trace) {  // as documented in study.hpp: only kept traces outlive their case
+          results[i].outcome.trace = sim::Recorder{};
+          results[i].outcome.figures.clear();
+        }
         const std::size_t d = ++done;
         if (progress) {
           std::lock_guard<std::mutex> lock(progress_mutex);
