@@ -4,13 +4,14 @@
 find_package(benchmark REQUIRED)
 
 add_executable(frictionlab_bench
-  bench_main.cpp harness.cpp bench_friction.cpp bench_plant.cpp bench_components.cpp bench_cases.cpp
+  bench_main.cpp harness.cpp cases.cpp bench_friction.cpp bench_plant.cpp bench_components.cpp bench_cases.cpp
   flat/flat_common.cpp flat/flat_core.cpp flat/flat_ekbf_sim.cpp)
 target_include_directories(frictionlab_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(frictionlab_bench PRIVATE frictionlab::frictionlab benchmark::benchmark frictionlab_warnings)
 
 # Work-precision: error against the tight CVODE reference versus cost, per LuGre case.
-add_executable(frictionlab_work_precision work_precision.cpp)
+add_executable(frictionlab_work_precision work_precision.cpp cases.cpp)
+target_include_directories(frictionlab_work_precision PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(frictionlab_work_precision PRIVATE frictionlab::frictionlab frictionlab_warnings)
 
 # CI smoke: every benchmark must run (briefly) and every flat baseline must match frictionlab.

@@ -9,18 +9,19 @@
 
 #include "fixtures.hpp"
 #include "frictionlab/sim/integrator.hpp"
+#include "frictionlab/sim/loop.hpp"
 #include "harness.hpp"
 
 namespace frictionlab::bench {
 namespace {
 
-constexpr double kPeriod = 1e-3;  // the core study's control period [s]
-
 template <class Plant>
-struct Drive;  // open-loop input and parameters per plant
+struct Drive;  // parameters, control period and open-loop input per plant (its study's values)
 
+// The core study's mass (scenarios/mass_lugre_pid.yaml), 1 ms period.
 template <>
 struct Drive<plant::Inertia> {
+  static constexpr double period = 1e-3;
   static plant::InertiaParams params() { return core_mass(); }
   // 2 N at 0.5 Hz against 1.5 N of stiction: stick, break away, slide, stick again.
   static plant::Inertia::InputVector input(double t) {
@@ -45,7 +46,7 @@ template <class Plant>
 void BM_substep(benchmark::State& state, SubStep<Plant> step) {
   const Plant plant(Drive<Plant>::params());
   auto x = plant.initial_state();
-  const double h = kPeriod / 10;
+  const double h = Drive<Plant>::period / 10;
   double t = 0.0;
   run_component(state, [&] {
     step(plant, x, Drive<Plant>::input(t), t, h);
@@ -62,8 +63,8 @@ void BM_period(benchmark::State& state, sim::IntegratorParams ip) {
   auto x = plant.initial_state();
   double t = 0.0;
   run_component(state, [&] {
-    integ.advance(x, Drive<Plant>::input(t), t, kPeriod);
-    t += kPeriod;
+    integ.advance(x, Drive<Plant>::input(t), t, Drive<Plant>::period);
+    t += Drive<Plant>::period;
     benchmark::DoNotOptimize(x.data());
   });
 }
@@ -73,12 +74,13 @@ template <class Plant>
 void BM_plant_second(benchmark::State& state, sim::IntegratorParams ip) {
   const Plant plant(Drive<Plant>::params());
   sim::PlantIntegrator<Plant> integ(plant, ip);
-  const int periods = static_cast<int>(std::lround(1.0 / kPeriod));
+  const double T = Drive<Plant>::period;
+  const int periods = static_cast<int>(std::lround(1.0 / T));
   for (auto _ : state) {
     auto x = plant.initial_state();
     for (int k = 0; k < periods; ++k) {
-      const double t = k * kPeriod;
-      integ.advance(x, Drive<Plant>::input(t), t, kPeriod);
+      const double t = k * T;
+      integ.advance(x, Drive<Plant>::input(t), t, T);
     }
     benchmark::DoNotOptimize(x.data());
   }
@@ -88,15 +90,29 @@ void BM_plant_second(benchmark::State& state, sim::IntegratorParams ip) {
 }  // namespace
 
 // Registered from main (bench_main.cpp) so that each plant adds one line here.
+// RK4 is registered only where the loop accepts it (sim::check_integrator: no LuGre contact
+// whose level reaches zero).
+template <class Plant>
+bool rk4_accepted(const Plant& plant) {
+  try {
+    sim::check_integrator(plant, integrator(sim::Method::kRk4));
+    return true;
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
 template <class Plant>
 void register_plant(const std::string& name) {
   using sim::Method;
-  benchmark::RegisterBenchmark(("BM_substep/" + name + "/rk4").c_str(), BM_substep<Plant>, &sim::rk4_step<Plant>);
+  const bool rk4 = rk4_accepted(Plant(Drive<Plant>::params()));
+  if (rk4) benchmark::RegisterBenchmark(("BM_substep/" + name + "/rk4").c_str(), BM_substep<Plant>, &sim::rk4_step<Plant>);
   benchmark::RegisterBenchmark(("BM_substep/" + name + "/exact").c_str(), BM_substep<Plant>, &sim::exact_step<Plant>);
   const std::pair<const char*, sim::IntegratorParams> per_period[] = {
       {"rk4_10", integrator(Method::kRk4)}, {"exact_10", integrator(Method::kExact)}, {"cvode_1e-10", integrator(Method::kCvode)}};
   for (const auto& [label, ip] : per_period)
-    benchmark::RegisterBenchmark(("BM_period/" + name + "/" + label).c_str(), BM_period<Plant>, ip);
+    if (rk4 || ip.method != Method::kRk4)
+      benchmark::RegisterBenchmark(("BM_period/" + name + "/" + label).c_str(), BM_period<Plant>, ip);
   const std::pair<const char*, sim::IntegratorParams> per_second[] = {
       {"rk4_10", integrator(Method::kRk4)},
       {"exact_10", integrator(Method::kExact)},
@@ -104,7 +120,8 @@ void register_plant(const std::string& name) {
       {"cvode_1e-6", integrator(Method::kCvode, 10, 1e-6, 1e-9)},
       {"cvode_1e-10", integrator(Method::kCvode)}};
   for (const auto& [label, ip] : per_second)
-    benchmark::RegisterBenchmark(("BM_plant_second/" + name + "/" + label).c_str(), BM_plant_second<Plant>, ip)
+    if (rk4 || ip.method != Method::kRk4)
+      benchmark::RegisterBenchmark(("BM_plant_second/" + name + "/" + label).c_str(), BM_plant_second<Plant>, ip)
         ->Unit(benchmark::kMillisecond);
 }
 

@@ -20,23 +20,32 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "cases.hpp"
 #include "frictionlab/scenario/scenario.hpp"
+#include "frictionlab/study/study.hpp"
 
 using namespace frictionlab;
 
 namespace {
 
 struct LuGreCase {
-  std::string study, case_id, scenario;
-  std::vector<std::string> overrides;
+  std::string study, case_id;
   std::vector<std::string> compared;  // trace signals whose max |difference| is the error
   std::string metric;                 // the case's main metric, compared relatively
+  std::string duration;               // "" = the study's; else a shorter span that keeps the case's events
+  std::vector<int> substeps;          // fixed-step settings to try
 };
 
+// One LuGre case per study that has one, as registered (the seed studies once they are on main).
 std::vector<LuGreCase> lugre_cases() {
-  return {
-      {"core-lugre-ff", "pid", "mass_lugre_pid", {}, {"theta"}, "rms_error_m"},
-  };
+  const std::vector<int> wide{1, 2, 5, 10, 20, 50, 100}, narrow{1, 2, 5, 10, 20};
+  std::vector<LuGreCase> all{{"core-lugre-ff", "pid", {"theta"}, "rms_error_m", "", wide}};
+  // 4 s of the 10 kHz gear train: the friction level reaches zero at 3.75 s.
+  if (study::find_study("ekbf-sim"))
+    all.push_back({"ekbf-sim", "A4.36mrad_pid", {"theta"}, "rms_error_rad", "4", narrow});
+  if (study::find_study("ekbf-rig"))
+    all.push_back({"ekbf-rig", "unloaded_0.3Hz_pid_trial1", {"theta"}, "rms_error_rad", "", wide});
+  return all;
 }
 
 struct Setting {
@@ -44,9 +53,9 @@ struct Setting {
   std::vector<std::string> overrides;
 };
 
-std::vector<Setting> settings(bool quick) {
+std::vector<Setting> settings(bool quick, const std::vector<int>& case_substeps) {
   std::vector<Setting> s;
-  const std::vector<int> substeps = quick ? std::vector<int>{1, 10} : std::vector<int>{1, 2, 5, 10, 20, 50, 100};
+  const std::vector<int> substeps = quick ? std::vector<int>{1, 10} : case_substeps;
   for (const char* m : {"rk4", "exact"})
     for (int n : substeps)
       s.push_back({fmt::format("{} ×{}", m, n),
@@ -70,6 +79,13 @@ double metric(const scenario::Outcome& o, const std::string& name) {
   return NAN;
 }
 
+// A refusal is printed in full once per case, then referred to.
+std::string last_refusal;
+void print_refused(const std::string& label, const std::string& why) {
+  fmt::print("| {} | refused{} | | |\n", label, why == last_refusal ? " (as above)" : ": " + why);
+  last_refusal = why;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -88,16 +104,18 @@ int main(int argc, char** argv) {
   }
   nlohmann::json out = nlohmann::json::array();
   for (const auto& c : lugre_cases()) {
-    std::vector<std::string> base = c.overrides;
+    const study::Case spec = bench::find_case(c.study, c.case_id);
+    std::vector<std::string> base = spec.overrides;
     base.insert(base.end(), {"loop.sensor.resolution=0", "loop.sensor.noise_std=0"});
     if (quick) base.push_back("loop.duration=1");
+    else if (!c.duration.empty()) base.push_back("loop.duration=" + c.duration);
     auto with = [&](const std::vector<std::string>& extra) {
       auto v = base;
       v.insert(v.end(), extra.begin(), extra.end());
       return v;
     };
     const auto reference =
-        scenario::load(c.scenario, with({"loop.integrator.method=cvode", "loop.integrator.rtol=1e-10",
+        scenario::load(spec.scenario, with({"loop.integrator.method=cvode", "loop.integrator.rtol=1e-10",
                                          "loop.integrator.atol=1e-12"}))
             .run(scenario::RunOptions{});
     if (!reference.run.ok) {
@@ -105,26 +123,33 @@ int main(int argc, char** argv) {
       return 1;
     }
     const double ref_metric = metric(reference, c.metric);
-    fmt::print("{}/{} (error: max |Δ| of {} against CVODE rtol 1e-10; {} relative)\n", c.study, c.case_id,
-               fmt::join(c.compared, ", "), c.metric);
+    fmt::print("{}/{}{} (error: max |Δ| of {} against CVODE rtol 1e-10; {} relative)\n", c.study, c.case_id,
+               c.duration.empty() || quick ? "" : ", first " + c.duration + " s", fmt::join(c.compared, ", "), c.metric);
     fmt::print("| integrator | max error | {} rel. error | median run [ms] |\n|---|---|---|---|\n", c.metric);
-    for (const auto& s : settings(quick)) {
+    for (const auto& s : settings(quick, c.substeps)) {
       nlohmann::json row{{"study", c.study}, {"case", c.case_id}, {"integrator", s.label}};
       scenario::Scenario sc;
       try {
-        sc = scenario::load(c.scenario, with(s.overrides));
+        sc = scenario::load(spec.scenario, with(s.overrides));
       } catch (const std::exception& e) {  // refused up front (e.g. rk4 with a level reaching zero)
         row["refused"] = e.what();
-        fmt::print("| {} | refused: {} | | |\n", s.label, e.what());
+        print_refused(s.label, e.what());
         out.push_back(row);
         continue;
       }
       std::vector<double> ms;
       scenario::Outcome o;
-      for (int r = 0; r < reps; ++r) {
-        const auto t0 = std::chrono::steady_clock::now();
-        o = sc.run(scenario::RunOptions{});
-        ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      try {
+        for (int r = 0; r < reps; ++r) {
+          const auto t0 = std::chrono::steady_clock::now();
+          o = sc.run(scenario::RunOptions{});
+          ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+        }
+      } catch (const std::exception& e) {  // refused when the run starts
+        row["refused"] = e.what();
+        print_refused(s.label, e.what());
+        out.push_back(row);
+        continue;
       }
       row["median_ms"] = median(ms);
       if (!o.run.ok) {

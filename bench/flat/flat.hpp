@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "cases.hpp"
 #include "frictionlab/scenario/scenario.hpp"
 #include "frictionlab/study/study.hpp"
 
@@ -28,9 +29,6 @@ std::vector<FlatBaseline> flat_baselines();
 
 FlatBaseline flat_core_lugre_pid();  // core-lugre-ff/pid
 FlatBaseline flat_ekbf_sim_pid();    // ekbf-sim/A4.36mrad_pid (seed 001, uncompensated)
-
-// The case `id` of a registered study, with its full-duration overrides.
-study::Case find_case(const std::string& study, const std::string& id);
 
 // Compares frictionlab's recorded `column` with the baseline's, and a metric. The same equations
 // in the same order agree to rounding; the tolerance, 1e-12 of the signal's largest magnitude,

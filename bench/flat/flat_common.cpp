@@ -4,17 +4,8 @@
 #include <fmt/format.h>
 
 #include "flat/flat.hpp"
-#include "frictionlab/core/error.hpp"
 
 namespace frictionlab::bench {
-
-study::Case find_case(const std::string& study_name, const std::string& id) {
-  const study::Study* s = study::find_study(study_name);
-  if (!s) throw InvalidParameter(fmt::format("flat baseline: no study '{}'", study_name));
-  for (const auto& c : s->cases(study::Options{}))
-    if (c.id == id) return c;
-  throw InvalidParameter(fmt::format("flat baseline: study '{}' has no case '{}'", study_name, id));
-}
 
 bool compare_trace(const scenario::Outcome& o, const std::string& column, const std::vector<double>& flat,
                    const std::string& metric, double flat_metric, std::string& report) {
