@@ -123,11 +123,17 @@ int main(int argc, char** argv) {
       return 1;
     }
     const double ref_metric = metric(reference, c.metric);
+    // The case's own setting, to mark its row.
+    const nlohmann::json dflt = scenario::load(spec.scenario, spec.overrides).parameters["loop"]["integrator"];
+    const std::string default_label =
+        dflt["method"] == "cvode" ? fmt::format("cvode rtol {:g}", dflt["rtol"].get<double>())
+                                  : fmt::format("{} ×{}", dflt["method"].get<std::string>(), dflt["substeps"].get<int>());
     fmt::print("{}/{}{} (error: max |Δ| of {} against CVODE rtol 1e-10; {} relative)\n", c.study, c.case_id,
                c.duration.empty() || quick ? "" : ", first " + c.duration + " s", fmt::join(c.compared, ", "), c.metric);
     fmt::print("| integrator | max error | {} rel. error | median run [ms] |\n|---|---|---|---|\n", c.metric);
     for (const auto& s : settings(quick, c.substeps)) {
-      nlohmann::json row{{"study", c.study}, {"case", c.case_id}, {"integrator", s.label}};
+      nlohmann::json row{{"study", c.study}, {"case", c.case_id}, {"integrator", s.label},
+                         {"is_default", s.label == default_label}};
       scenario::Scenario sc;
       try {
         sc = scenario::load(spec.scenario, with(s.overrides));
@@ -167,7 +173,8 @@ int main(int argc, char** argv) {
       const double rel = std::fabs(metric(o, c.metric) - ref_metric) / std::fabs(ref_metric);
       row["max_error"] = err;
       row["metric_rel_error"] = rel;
-      fmt::print("| {} | {:.3e} | {:.3e} | {:.2f} |\n", s.label, err, rel, median(ms));
+      fmt::print("| {}{} | {:.3e} | {:.3e} | {:.2f} |\n", s.label, s.label == default_label ? " (default)" : "", err,
+                 rel, median(ms));
       out.push_back(row);
     }
     fmt::print("\n");

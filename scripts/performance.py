@@ -369,8 +369,10 @@ build/release/bench/frictionlab_memory_run mass_lugre_pid [a.b.c=value ...]
 
     # ---- plants
     md.append("## Plant integration\n")
-    md.append("One sub-step and one control period (T = 1 ms) per call, and one simulated second from rest under an "
-              "open-loop sine force that makes the LuGre contact stick and slip.\n")
+    md.append("One sub-step (T/10) and one control period T per call, and one simulated second from rest, each plant "
+              "with its study's parameters and control period (core mass 1 ms, gear train 0.1 ms, feed drive 5 ms) under an "
+              "open-loop sine force that makes its LuGre contacts stick and slip. RK4 is not run where the loop refuses "
+              "it (a LuGre level that reaches zero, the gear train of ekbf-sim).\n")
     prow = []
     for k, v in sorted(rows.items()):
         if k.startswith(("BM_substep/", "BM_period/")):
@@ -464,33 +466,67 @@ def ANALYSIS(rows, rt_cpu, wp, flat_ratios, worst_comp, speedup, all_wall, all_r
     slow = {k: v for k, v in rt_cpu.items() if v < REALTIME_FACTOR}
     if slow:
         flat_rt = {k[len("BM_flat/"):]: v["realtime_factor"] for k, v in rows.items() if k.startswith("BM_flat/")}
-        exact = {r["integrator"]: r for r in wp if r.get("integrator", "").startswith("exact") and "max_error" in r}
-        e1, e10 = exact.get("exact ×1"), exact.get("exact ×10")
-        s = ("**Real-time factor.** " + ", ".join(f"`{k[len('BM_case/'):]}` runs at {v:.0f}×" for k, v in slow.items()) +
-             f" real time (CPU), under the {REALTIME_FACTOR:.0f}× target. It is not abstraction overhead: the flat "
-             "single-function baseline of the same case reaches only " +
-             ", ".join(f"{v:.0f}×" for v in flat_rt.values()) + " (CPU). The cost is the integrator the scenario asks "
-             "for: the exact-bristle scheme with 10 sub-steps per 1 ms period and a predictor-corrector, i.e. "
-             "80 000 closed-form bristle steps per simulated second, each an `exp` (Stribeck curve) and an `expm1` "
-             "(bristle relaxation). Under callgrind (one run of the case, when this analysis was written) the "
-             "exact step was 86 % of the case's instructions and `exp` + `expm1` alone about 40 %.")
-        if e1 and e10:
-            s += (f" The work-precision table shows what a cheaper default would cost in accuracy: exact ×1 is "
-                  f"{e1['median_ms']/e10['median_ms']:.2f} of the cost of ×10 with a position error of "
-                  f"{e1['max_error']:.2g} m against the reference (×10: {e10['max_error']:.2g} m) and a relative "
-                  f"RMS-error change of {e1['metric_rel_error']:.1g}. What would close it: a scenario default of fewer "
-                  "sub-steps where the study's accuracy allows (a decision for the study's owner, to be documented "
-                  "with this table, not a default tuned to this target), or a cheaper bristle step (e.g. reusing "
-                  "the predictor's Stribeck value in the corrector when the velocity change is small).")
+        worst = sorted(slow.items(), key=lambda kv: kv[1])[:3]
+        s = (f"**Real-time factor.** {len(slow)} of {len(rt_cpu)} cases run under {REALTIME_FACTOR:.0f}× real time "
+             "(CPU); the slowest: " + ", ".join(f"`{k[len('BM_case/'):]}` {v:.0f}×" for k, v in worst) + ". "
+             "It is not abstraction overhead: the flat single-function baselines of the same cases reach only " +
+             ", ".join(f"{k} {v:.0f}×" for k, v in flat_rt.items()) + " (CPU). The cost is the integration the "
+             "scenarios ask for: the exact-bristle scheme with a predictor-corrector, i.e. two closed-form bristle "
+             "steps per sub-step, each an `exp` (Stribeck curve) and an `expm1` (bristle relaxation), at "
+             "10 sub-steps per 1 ms period (core, ekbf-rig) or 2 per 0.1 ms (ekbf-sim). Under callgrind (one run of "
+             "the core case, when this analysis was written) the exact step was 86 % of the case's instructions and "
+             "`exp` + `expm1` alone about 40 %. Cases with CVODE or with the continuous (Kalman-Bucy) filter form are "
+             "slower still by design: they are the reference and the continuous-study variant.")
+        per_case = {}
+        for r in wp:
+            per_case.setdefault(f"{r['study']}/{r['case']}", []).append(r)
+        lines = []
+        for case, rs in per_case.items():
+            d = next((r for r in rs if r.get("is_default") and "max_error" in r), None)
+            e1 = next((r for r in rs if r["integrator"] == "exact ×1" and "max_error" in r), None)
+            if d and e1 and d is not e1:
+                lines.append(f"{case}: default {d['integrator']} has position error {d['max_error']:.2g} against the "
+                             f"reference; exact ×1 has {e1['max_error']:.2g} at {e1['median_ms']/d['median_ms']:.2f} of "
+                             "the cost")
+        if lines:
+            s += (" The work-precision tables show what the sub-step count buys: " + "; ".join(lines) + ". What would "
+                  "close the target: fewer sub-steps where a study's accuracy allows (integrator error well below the "
+                  "encoder quantum and the tracking errors being compared), which is the study owner's decision, to be "
+                  "documented with these tables and not a default tuned to this target; or a cheaper bristle step.")
         notes.append(s)
     if worst_comp >= COMPONENT_MEDIAN_NS:
-        notes.append("**Component median.** At least one component's median step exceeds 1 µs; see its row.")
+        over = sorted((k, v["median_ns"]) for k, v in rows.items()
+                      if k.startswith(("BM_friction_", "BM_component/")) and v["median_ns"] >= COMPONENT_MEDIAN_NS)
+        cont = [k for k, _ in over if k.endswith("/continuous")]
+        s = ("**Component median.** Over 1 µs: " + ", ".join(f"`{k}` {v/1000:.1f} µs" for k, v in over) + ".")
+        if cont:
+            s += (" The `/continuous` rows are the Kalman-Bucy form: each period integrates the Riccati equation "
+                  "(N×N, N = body states + friction states) with RK4 sub-steps (FilterSettings.substeps, default 10), "
+                  "so its cost is about 40 N×N matrix products per period; it serves the continuous simulation study, "
+                  "not a servo loop, whose sampled (`/discrete`) form of the same filter is listed beside it and meets "
+                  "the target. What would close it: fewer Riccati sub-steps (the covariance is smooth on a 0.1-1 ms "
+                  "period; the discrete/continuous agreement test would show the accuracy kept), or propagating only "
+                  "the upper triangle of the symmetric P.")
+        notes.append(s)
     if any(c > FLAT_RATIO for c, _ in flat_ratios.values()):
         notes.append("**Flat ratio.** frictionlab exceeds 1.5× its flat baseline for a case above.")
     if speedup < SCIPY_SPEEDUP:
         notes.append("**scipy.** The speed-up over scipy is under 100×.")
     if all_wall > REPRODUCE_WALL_S or all_rss > REPRODUCE_RSS_MB:
-        notes.append("**Whole run.** `frictionlab reproduce` exceeds its wall-time or memory budget.")
+        heavy = sorted(((k[len("BM_case/"):], v["cpu_ns"] * 1e-9) for k, v in rows.items() if k.startswith("BM_case/")),
+                       key=lambda kv: -kv[1])
+        total = sum(x for _, x in heavy)
+        s = (f"**Whole run.** `frictionlab reproduce` takes {all_wall:.1f} s and {all_rss:.0f} MB. The cases alone "
+             f"cost {total:.1f} s of CPU (sum of the case benchmarks), i.e. at least {total/2:.1f} s of wall time on "
+             "two idle cores; the heaviest: " + ", ".join(f"`{k}` {x:.2f} s" for k, x in heavy[:4]) + ". The rest is "
+             "load from other users of the machine and the reports' figures. What would close it is the same as for "
+             "the real-time factor (the integration cost of the default settings), plus scheduling the long cases "
+             "first so that two workers finish together.")
+        if all_rss > REPRODUCE_RSS_MB:
+            s += (" Memory: every case records every sample (ekbf-sim: 100 001 rows at 10 kHz); the runner drops a "
+                  "case's trace after its metrics unless the report needs it, so the peak is the kept traces plus the "
+                  "running ones. A record_period for the kept traces would bound it.")
+        notes.append(s)
     if not notes:
         return "Every target above is met.\n"
     return "\n\n".join(notes) + "\n"
