@@ -4,7 +4,7 @@
 find_package(benchmark REQUIRED)
 
 add_executable(frictionlab_bench
-  bench_main.cpp harness.cpp cases.cpp bench_friction.cpp bench_plant.cpp bench_components.cpp bench_cases.cpp
+  bench_main.cpp harness.cpp cases.cpp bench_friction.cpp bench_plant.cpp bench_components.cpp bench_cases.cpp bench_ekbf.cpp
   flat/flat_common.cpp flat/flat_core.cpp flat/flat_ekbf_sim.cpp)
 target_include_directories(frictionlab_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(frictionlab_bench PRIVATE frictionlab::frictionlab benchmark::benchmark frictionlab_warnings)
@@ -17,8 +17,11 @@ target_link_libraries(frictionlab_work_precision PRIVATE frictionlab::frictionla
 # CI smoke: every benchmark must run (briefly) and every flat baseline must match frictionlab.
 # Never a timing gate: nothing here compares a time with a threshold.
 if(FRICTIONLAB_BUILD_TESTS)
+  # Every benchmark but the long ones (CVODE seconds, repeated trials of a study, the CVODE and
+  # Kalman-Bucy variants of whole cases) runs once.
   add_test(NAME bench_smoke
-           COMMAND frictionlab_bench --benchmark_min_time=0.0001 --benchmark_filter=-BM_plant_second/.*/cvode)
+           COMMAND frictionlab_bench --benchmark_min_time=0.0001
+                   "--benchmark_filter=-(BM_plant_second/.*/cvode|BM_case/.*(trial[23]|cvode|continuous)|BM_case/ekbf-rig/.*(0.1Hz|0.3Hz))")
   set_tests_properties(bench_smoke PROPERTIES LABELS bench-smoke TIMEOUT 300)
   add_test(NAME work_precision_smoke COMMAND frictionlab_work_precision --quick --reps 1)
   set_tests_properties(work_precision_smoke PROPERTIES LABELS bench-smoke TIMEOUT 300)

@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "fixtures.hpp"
+#include "frictionlab/plant/gear_train.hpp"
 #include "frictionlab/sim/integrator.hpp"
 #include "frictionlab/sim/loop.hpp"
 #include "harness.hpp"
@@ -26,6 +27,24 @@ struct Drive<plant::Inertia> {
   // 2 N at 0.5 Hz against 1.5 N of stiction: stick, break away, slide, stick again.
   static plant::Inertia::InputVector input(double t) {
     return plant::Inertia::InputVector(2.0 * std::sin(2.0 * std::numbers::pi * 0.5 * t));
+  }
+};
+
+// The ekbf-sim gear train (scenarios/ekbf_sim.yaml): LuGre at the load with the level of
+// Eqs. 14-15, which reaches zero (so rk4 is not registered: the loop refuses it there).
+template <>
+struct Drive<plant::GearTrain> {
+  static constexpr double period = 1e-4;  // ekbf-sim: 10 kHz
+  static plant::GearTrainParams params() {
+    plant::GearTrainParams p;  // defaults: Jm, Jl, bm, bk, k of Sec. 3.2
+    p.friction.kind = friction::Kind::kLuGre;
+    p.friction.lugre = {0.47, 0.52, 0.0016, 5781.0, 67.7, 1.7};
+    p.friction.level = {0.5, 0.5, 0.2, 0.0};
+    return p;
+  }
+  // 1 N m at 0.8 Hz against up to 0.52 N m of stiction.
+  static plant::GearTrain::InputVector input(double t) {
+    return plant::GearTrain::InputVector(std::sin(2.0 * std::numbers::pi * 0.8 * t));
   }
 };
 
@@ -116,6 +135,7 @@ void register_plant(const std::string& name) {
   const std::pair<const char*, sim::IntegratorParams> per_second[] = {
       {"rk4_10", integrator(Method::kRk4)},
       {"exact_10", integrator(Method::kExact)},
+      {"exact_2", integrator(Method::kExact, 2)},
       {"exact_1", integrator(Method::kExact, 1)},
       {"cvode_1e-6", integrator(Method::kCvode, 10, 1e-6, 1e-9)},
       {"cvode_1e-10", integrator(Method::kCvode)}};
@@ -125,6 +145,9 @@ void register_plant(const std::string& name) {
         ->Unit(benchmark::kMillisecond);
 }
 
-void register_plants() { register_plant<plant::Inertia>("inertia"); }
+void register_plants() {
+  register_plant<plant::Inertia>("inertia");
+  register_plant<plant::GearTrain>("gear_train");
+}
 
 }  // namespace frictionlab::bench
