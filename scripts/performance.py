@@ -171,7 +171,8 @@ def main():
 
     # 1. Benchmarks: components, plants, cases beside flat baselines (one interleaved run).
     log(f"benchmarks ({reps} interleaved repetitions, min time {min_time} s)")
-    data = run_bench(bench, reps, min_time)
+    # Repeated noise trials of a case cost what its first trial costs: benchmark trial 1 only.
+    data = run_bench(bench, reps, min_time, "-BM_case/.*_trial[23]$")
     raw["bench"] = data
     rows = medians(data)
     context = data["context"]
@@ -218,7 +219,7 @@ def main():
     log("whole reproduce runs")
     names = studies(cli)
     whole = []
-    run_reps = 1 if a.quick else 3
+    run_reps = 1 if a.quick else 2
     for target in [None] + names:
         for jobs in (1, 2):
             walls, rsss = [], []
@@ -298,7 +299,7 @@ Commands (all run by the script):
 ```
 cmake --preset release && cmake --build --preset release -j2
 build/release/bench/frictionlab_bench --benchmark_repetitions={reps} --benchmark_enable_random_interleaving=true \\
-    --benchmark_min_time={min_time} --benchmark_report_aggregates_only=true
+    --benchmark_min_time={min_time} --benchmark_report_aggregates_only=true '--benchmark_filter=-BM_case/.*_trial[23]$'
 build/release/bench/frictionlab_work_precision --reps 3
 /usr/bin/python3 bench/peer/scipy_core_lugre_pid.py OUT/summary.json OUT/trace.csv   # after: frictionlab run mass_lugre_pid --out OUT
 /usr/bin/time -f '%e s %M kB' build/release/apps/frictionlab/frictionlab reproduce [STUDY] --jobs N --quiet
@@ -398,8 +399,10 @@ build/release/bench/frictionlab_memory_run mass_lugre_pid [a.b.c=value ...]
     # ---- cases, flat
     md.append("## Study cases, flat baselines\n")
     md.append("Each case as `frictionlab reproduce` runs it (`Scenario::run`, the study's trace setting, the "
-              "scenario's default integrator); `BM_flat/...` is the straight-line single-function version of "
-              "the same case (`bench/flat/`), timed in the same interleaved run.\n")
+              "scenario's default integrator; cases whose id names a CVODE or continuous-filter variant use that); "
+              "`BM_flat/...` is the straight-line single-function version of the same case (`bench/flat/`), timed in "
+              "the same interleaved run. Of repeated noise trials only trial 1 is benchmarked (the others differ in the "
+              "noise seed only).\n")
     krow = []
     for k, v in sorted(cases.items()):
         krow.append([f"`{k}`", f"{v['cpu_ns']*1e-6:.2f}", f"{v['real_ns']*1e-6:.2f}", f"{rt_cpu[k]:.0f}×",
