@@ -28,10 +28,13 @@ void register_cases() {
       loaded.push_back(std::make_unique<scenario::Scenario>(scenario::load(c.scenario, c.overrides)));
       const scenario::Scenario* s = loaded.back().get();
       const double sim_s = simulated_seconds(s->parameters);
+      // The real-time target is for a case's fixed-step integrator; CVODE variants are references.
+      const bool fixed_step = !(s->parameters.contains("loop") &&
+                                s->parameters["loop"]["integrator"]["method"] == "cvode");
       scenario::RunOptions ro;
       ro.keep_trace = c.keep_trace;
       benchmark::RegisterBenchmark(("BM_case/" + st.name + "/" + c.id).c_str(),
-                                   [s, ro, sim_s](benchmark::State& state) {
+                                   [s, ro, sim_s, fixed_step](benchmark::State& state) {
                                      for (auto _ : state) {
                                        scenario::Outcome o = s->run(ro);
                                        benchmark::DoNotOptimize(o.metrics.data());
@@ -39,6 +42,7 @@ void register_cases() {
                                      }
                                      state.counters["realtime_factor"] =
                                          benchmark::Counter(sim_s, benchmark::Counter::kIsIterationInvariantRate);
+                                     state.counters["fixed_step"] = fixed_step ? 1.0 : 0.0;
                                    })
           ->Unit(benchmark::kMillisecond);
     }

@@ -4,8 +4,12 @@
 
 namespace frictionlab::bench {
 
-void register_ekbf_components();  // bench_ekbf.cpp: seed 001
+void register_ekbf_components();        // bench_ekbf.cpp: seed 001
+void register_feed_drive_components();  // bench_feeddrive.cpp: seed 000
 
-void register_components() { register_ekbf_components(); }
+void register_components() {
+  register_ekbf_components();
+  register_feed_drive_components();
+}
 
 }  // namespace frictionlab::bench

@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "fixtures.hpp"
+#include "frictionlab/plant/feed_drive.hpp"
 #include "frictionlab/plant/gear_train.hpp"
 #include "frictionlab/sim/integrator.hpp"
 #include "frictionlab/sim/loop.hpp"
@@ -45,6 +46,18 @@ struct Drive<plant::GearTrain> {
   // 1 N m at 0.8 Hz against up to 0.52 N m of stiction.
   static plant::GearTrain::InputVector input(double t) {
     return plant::GearTrain::InputVector(std::sin(2.0 * std::numbers::pi * 0.8 * t));
+  }
+};
+
+// The seed 000 feed drive (scenarios/feeddrive_circle.yaml): LuGre on both axes with the
+// paper's identified curve; forces of 3 N on a circle at 0.05 Hz against 1.26 / 1.11 N.
+template <>
+struct Drive<plant::FeedDrive> {
+  static constexpr double period = 5e-3;  // seed 000: 5 ms sampling
+  static plant::FeedDriveParams params() { return plant::FeedDriveParams{}; }
+  static plant::FeedDrive::InputVector input(double t) {
+    const double w = 2.0 * std::numbers::pi * 0.05;
+    return plant::FeedDrive::InputVector(3.0 * std::sin(w * t), 3.0 * std::cos(w * t));
   }
 };
 
@@ -148,6 +161,7 @@ void register_plant(const std::string& name) {
 void register_plants() {
   register_plant<plant::Inertia>("inertia");
   register_plant<plant::GearTrain>("gear_train");
+  register_plant<plant::FeedDrive>("feed_drive");
 }
 
 }  // namespace frictionlab::bench

@@ -1,10 +1,11 @@
-// Peak memory of one scenario run in its own process: loads a built-in scenario (or file) with
-// overrides, runs it as `frictionlab run` does but writes nothing, and prints the recorded rows
-// and the peak resident set size of this process (VmHWM in /proc/self/status; getrusage's
+// Peak memory and wall time of one scenario run in its own process: loads a built-in scenario
+// (or file) with overrides, runs it as `frictionlab run` does but writes nothing, and prints the
+// recorded rows, the run's wall time (loading excluded) and the peak resident set size of this process (VmHWM in /proc/self/status; getrusage's
 // ru_maxrss would also carry the high-water mark of the process that started us). scripts/performance.py runs it with more
 // sub-steps and with more recorded rows, to show that memory follows what is recorded.
 //
 //   frictionlab_memory_run SCENARIO [a.b.c=value ...]
+#include <chrono>
 #include <fstream>
 #include <iostream>
 #include <string>
@@ -38,9 +39,12 @@ int main(int argc, char** argv) {
   std::vector<std::string> sets(argv + 2, argv + argc);
   const long before = peak_rss_kB();
   const auto s = frictionlab::scenario::load(argv[1], sets);
+  const auto t0 = std::chrono::steady_clock::now();
   const auto o = s.run(frictionlab::scenario::RunOptions{});
+  const double run_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   const long after = peak_rss_kB();
-  fmt::print("{{\"ok\": {}, \"rows\": {}, \"columns\": {}, \"maxrss_kB_before_run\": {}, \"maxrss_kB\": {}}}\n",
-             o.run.ok, o.trace.rows(), o.trace.columns(), before, after);
+  fmt::print("{{\"ok\": {}, \"rows\": {}, \"columns\": {}, \"run_ms\": {}, \"maxrss_kB_before_run\": {}, "
+             "\"maxrss_kB\": {}}}\n",
+             o.run.ok, o.trace.rows(), o.trace.columns(), run_ms, before, after);
   return o.run.ok ? 0 : 1;
 }

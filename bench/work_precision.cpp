@@ -45,6 +45,8 @@ std::vector<LuGreCase> lugre_cases() {
     all.push_back({"ekbf-sim", "A4.36mrad_pid", {"theta"}, "rms_error_rad", "4", narrow});
   if (study::find_study("ekbf-rig"))
     all.push_back({"ekbf-rig", "unloaded_0.3Hz_pid_trial1", {"theta"}, "rms_error_rad", "", wide});
+  if (study::find_study("feeddrive"))
+    all.push_back({"feeddrive", "smc", {"q_x", "q_y"}, "true_contour_error_mean_um", "", wide});
   return all;
 }
 

@@ -37,6 +37,24 @@ REPRODUCE_WALL_S = 10.0
 REPRODUCE_RSS_MB = 200.0
 
 
+# Peer baselines (bench/peer/scipy_peer.py CASE): frictionlab's scenario, overrides and metrics
+# of the same case. ekbf-sim runs 10 kHz for 10 s: 100 000 solve_ivp calls would take minutes
+# in Python, so both sides run its first 0.2 s.
+PEERS = [
+    {"name": "core-lugre-ff/pid", "case": "core", "scenario": "mass_lugre_pid", "sets": [],
+     "rms": "rms_error_m", "max": "max_abs_error_m", "quick_duration": "0.2"},
+    {"name": "ekbf-sim/A4.36mrad_pid, first 0.2 s", "case": "ekbf-sim", "scenario": "ekbf_sim",
+     "sets": ["control.reference.amplitude=0.00436", "loop.duration=0.2"],
+     "rms": "rms_error_rad", "max": "max_abs_error_rad", "quick_duration": "0.02"},
+]
+
+
+def trace_column(path, name):
+    import csv
+    with open(path) as f:
+        return [float(r[name]) for r in csv.DictReader(f)]
+
+
 def sh(cmd, **kw):
     return subprocess.run(cmd, check=True, capture_output=True, text=True, cwd=kw.pop("cwd", ROOT), **kw)
 
@@ -177,36 +195,33 @@ def main():
     rows = medians(data)
     context = data["context"]
 
-    # 2. scipy peer baseline, alternated with frictionlab's run of the same case.
-    log("scipy peer baseline")
+    # 2. scipy peer baselines, each alternated with frictionlab's run of the same case and span.
+    log("scipy peer baselines")
     tmp = tempfile.mkdtemp(prefix="frictionlab_perf_")
-    case_dir = os.path.join(tmp, "core_pid")
-    sh([cli, "run", "mass_lugre_pid", "--out", case_dir, "--quiet"])
-    ref_dir = os.path.join(tmp, "core_pid_cvode")
-    sh([cli, "run", "mass_lugre_pid", "--out", ref_dir, "--quiet", "--set", "loop.integrator.method=cvode"])
-    scipy_script = os.path.join(ROOT, "bench", "peer", "scipy_core_lugre_pid.py")
-    scipy_reps = 1 if a.quick else 3
-    scipy_args = ["--duration", "0.2"] if a.quick else []
-    scipy_runs, ours_ns = [], []
-    for _ in range(scipy_reps):
-        p = sh(["/usr/bin/python3", scipy_script, os.path.join(case_dir, "summary.json"),
-                os.path.join(case_dir, "trace.csv")] + scipy_args)
-        scipy_runs.append(json.loads(p.stdout.strip().splitlines()[-1]))
-        d = medians(run_bench(bench, 3, min_time, "^BM_case/core-lugre-ff/pid$"))
-        ours_ns.append(d["BM_case/core-lugre-ff/pid"]["real_ns"])
-    raw["scipy"] = {"runs": scipy_runs, "frictionlab_case_wall_ns": ours_ns}
-    # our own distance to the tight reference on the same (quantised) case, as a yardstick
-    import csv
-    def theta(path):
-        with open(path) as f:
-            return [float(r["theta [rad]"]) for r in csv.DictReader(f)]
-    th_exact, th_ref = theta(os.path.join(case_dir, "trace.csv")), theta(os.path.join(ref_dir, "trace.csv"))
-    ours_vs_ref = max(abs(x - y) for x, y in zip(th_exact, th_ref))
-    with open(os.path.join(case_dir, "summary.json")) as f:
-        case_summary = json.load(f)
-    case_rms = case_summary["metrics"]["rms_error_m"]
-    case_duration = case_summary["parameters"]["loop"]["duration"]
-    case_max = case_summary["metrics"]["max_abs_error_m"]
+    peers = []
+    for peer in PEERS:
+        sets = list(peer["sets"]) + (["loop.duration=" + peer["quick_duration"]] if a.quick else [])
+        case_dir, ref_dir = os.path.join(tmp, peer["case"]), os.path.join(tmp, peer["case"] + "_cvode")
+        set_args = [x for kv in sets for x in ("--set", kv)]
+        sh([cli, "run", peer["scenario"], "--out", case_dir, "--quiet"] + set_args)
+        sh([cli, "run", peer["scenario"], "--out", ref_dir, "--quiet", "--set", "loop.integrator.method=cvode"] + set_args)
+        scipy_runs, ours_ms = [], []
+        for _ in range(1 if a.quick else 3):
+            p = sh(["/usr/bin/python3", os.path.join(ROOT, "bench", "peer", "scipy_peer.py"), peer["case"],
+                    os.path.join(case_dir, "summary.json"), os.path.join(case_dir, "trace.csv")])
+            scipy_runs.append(json.loads(p.stdout.strip().splitlines()[-1]))
+            for _ in range(3):
+                ours_ms.append(json.loads(sh([memrun, peer["scenario"]] + sets).stdout)["run_ms"])
+        with open(os.path.join(case_dir, "summary.json")) as f:
+            summary = json.load(f)
+        th_exact = trace_column(os.path.join(case_dir, "trace.csv"), "theta [rad]")
+        th_ref = trace_column(os.path.join(ref_dir, "trace.csv"), "theta [rad]")
+        peers.append(dict(peer, scipy_runs=scipy_runs, ours_ms=ours_ms,
+                          simulated_s=summary["parameters"]["loop"]["duration"],
+                          integrator=summary["parameters"]["loop"]["integrator"],
+                          rms=summary["metrics"][peer["rms"]], max_error=summary["metrics"][peer["max"]],
+                          ours_vs_ref=max(abs(x - y) for x, y in zip(th_exact, th_ref))))
+    raw["scipy"] = peers
 
     # 3. Work-precision.
     log("work-precision")
@@ -260,13 +275,11 @@ def main():
     with open(os.path.join(raw_dir, "performance.json"), "w") as f:
         json.dump(raw, f, indent=1)
 
-    write_page(a, m, rows, context, scipy_runs, ours_ns, ours_vs_ref, case_rms, case_max, case_duration, wp_out,
-               raw["work_precision"], whole, memory, reps, min_time)
+    write_page(a, m, rows, context, peers, wp_out, raw["work_precision"], whole, memory, reps, min_time)
     log(f"wrote {a.out} in {m['script_seconds']} s")
 
 
-def write_page(a, m, rows, context, scipy_runs, ours_ns, ours_vs_ref, case_rms, case_max, case_duration, wp_out, wp, whole,
-               memory, reps, min_time):
+def write_page(a, m, rows, context, peers, wp_out, wp, whole, memory, reps, min_time):
     md = []
     md.append("# frictionlab performance\n")
     md.append("*Generated by `/usr/bin/python3 scripts/performance.py`" + (" --quick (smoke run: these numbers are "
@@ -312,18 +325,22 @@ build/release/bench/frictionlab_memory_run mass_lugre_pid [a.b.c=value ...]
     cases = {k: v for k, v in rows.items() if k.startswith("BM_case/")}
     flats = {k: v for k, v in rows.items() if k.startswith("BM_flat/")}
     worst_comp = max((v["median_ns"] for v in comp.values()), default=float("nan"))
-    rt_cpu = {k: v["realtime_factor"] for k, v in cases.items()}
+    rt_all = {k: v["realtime_factor"] for k, v in cases.items()}
+    rt_cpu = {k: v["realtime_factor"] for k, v in cases.items() if v.get("fixed_step", 1.0) > 0.5}
     rt_wall = {k: v["realtime_factor"] * v["cpu_ns"] / v["real_ns"] for k, v in cases.items()}
     flat_ratios = {}
     for k, v in flats.items():
         case = "BM_case/" + k[len("BM_flat/"):]
         if case in cases:
             flat_ratios[k[len("BM_flat/"):]] = (cases[case]["cpu_ns"] / v["cpu_ns"], cases[case]["real_ns"] / v["real_ns"])
-    scipy_wall = statistics.median(r["wall_s"] for r in scipy_runs)
-    sim_s = scipy_runs[0]["simulated_s"]
-    case_sim_s = case_duration
-    ours_wall = statistics.median(ours_ns) * 1e-9 * (sim_s / case_sim_s)  # per the same simulated span
-    speedup = scipy_wall / ours_wall
+    for pr in peers:
+        pr["scipy_wall_s"] = statistics.median(r["wall_s"] for r in pr["scipy_runs"])
+        pr["ours_wall_s"] = statistics.median(pr["ours_ms"]) * 1e-3
+        pr["speedup"] = pr["scipy_wall_s"] / pr["ours_wall_s"]
+        r0 = pr["scipy_runs"][0]
+        pr["difference"] = r0["max_abs_theta_difference_m"]
+        pr["equal_work"] = pr["difference"] <= 0.01 * pr["max_error"]
+    speedup = min(pr["speedup"] for pr in peers)
     all_runs = [w for w in whole if w["study"] == "all"]
     all_wall = max(w["wall_s"] for w in all_runs)
     all_rss = max(w["peak_rss_MB"] for w in all_runs)
@@ -335,13 +352,15 @@ build/release/bench/frictionlab_memory_run mass_lugre_pid [a.b.c=value ...]
         [f"every loop-path component: median step < {COMPONENT_MEDIAN_NS:.0f} ns",
          f"slowest median {fmt_ns(worst_comp)} ns ({len(comp)} components)", verdict(worst_comp < COMPONENT_MEDIAN_NS)],
         [f"each study case ≥ {REALTIME_FACTOR:.0f}× real time (default fixed-step integrator)",
-         f"slowest {min(rt_cpu.values()):.0f}× (CPU), {min(rt_wall.values()):.0f}× (wall)",
+         f"{sum(v >= REALTIME_FACTOR for v in rt_cpu.values())} of {len(rt_cpu)} fixed-step cases; slowest "
+         f"{min(rt_cpu.values()):.0f}× (CPU), {min(rt_wall[k] for k in rt_cpu):.0f}× (wall)",
          verdict(min(rt_cpu.values()) >= REALTIME_FACTOR)],
         [f"frictionlab ≤ {FLAT_RATIO}× the flat baseline",
          ", ".join(f"{k}: {c:.2f}× (CPU), {w:.2f}× (wall)" for k, (c, w) in flat_ratios.items()),
          verdict(all(c <= FLAT_RATIO for c, _ in flat_ratios.values()))],
-        [f"≥ {SCIPY_SPEEDUP:.0f}× faster than scipy on equal work", f"core-lugre-ff/pid: {speedup:.0f}×",
-         verdict(speedup >= SCIPY_SPEEDUP)],
+        [f"≥ {SCIPY_SPEEDUP:.0f}× faster than scipy on equal work",
+         ", ".join(f"{pr['name']}: {pr['speedup']:.0f}×" for pr in peers),
+         verdict(speedup >= SCIPY_SPEEDUP and all(pr["equal_work"] for pr in peers))],
         [f"`frictionlab reproduce` (all studies) ≤ {REPRODUCE_WALL_S:.0f} s wall", f"{all_wall:.2f} s (slower of --jobs 1/2)",
          verdict(all_wall <= REPRODUCE_WALL_S)],
         [f"`frictionlab reproduce` ≤ {REPRODUCE_RSS_MB:.0f} MB peak", f"{all_rss:.1f} MB", verdict(all_rss <= REPRODUCE_RSS_MB)],
@@ -405,8 +424,10 @@ build/release/bench/frictionlab_memory_run mass_lugre_pid [a.b.c=value ...]
               "noise seed only).\n")
     krow = []
     for k, v in sorted(cases.items()):
-        krow.append([f"`{k}`", f"{v['cpu_ns']*1e-6:.2f}", f"{v['real_ns']*1e-6:.2f}", f"{rt_cpu[k]:.0f}×",
-                     f"{rt_wall[k]:.0f}×", "met" if rt_cpu[k] >= REALTIME_FACTOR else "**missed**"])
+        fixed = k in rt_cpu
+        krow.append([f"`{k}`", f"{v['cpu_ns']*1e-6:.2f}", f"{v['real_ns']*1e-6:.2f}", f"{rt_all[k]:.0f}×",
+                     f"{rt_wall[k]:.0f}×", ("met" if rt_all[k] >= REALTIME_FACTOR else "**missed**") if fixed
+                     else "(CVODE reference variant)"])
     for k, v in sorted(flats.items()):
         krow.append([f"`{k}`", f"{v['cpu_ns']*1e-6:.2f}", f"{v['real_ns']*1e-6:.2f}", f"{v['realtime_factor']:.0f}×",
                      f"{v['realtime_factor']*v['cpu_ns']/v['real_ns']:.0f}×", "(baseline)"])
@@ -416,28 +437,31 @@ build/release/bench/frictionlab_memory_run mass_lugre_pid [a.b.c=value ...]
                              context.get(f"flat_check/{k}", "not checked")] for k, (c, w) in flat_ratios.items()]))
 
     # ---- scipy
-    r0 = scipy_runs[0]
-    scipy_ok = r0["max_abs_theta_difference_m"] <= 0.01 * case_max
     md.append("\n## Peer baseline: scipy\n")
-    md.append(f"""`bench/peer/scipy_core_lugre_pid.py` is core-lugre-ff/pid as a Python user would write it: the
-same equations, PID with zero-order hold in a Python loop, and `scipy.integrate.solve_ivp`
-({r0['method']}, rtol {r0['rtol']:g}, atol {r0['atol']:g}) over each control period, with parameters read
-from frictionlab's summary.json of the case. It ran {len(scipy_runs)} time(s), each followed by a
-3-repetition benchmark of frictionlab's run of the same case; the ratio is of the medians (wall
-time for both, since Python's figure is wall time of its loop, imports excluded).
-
-{table(["", "scipy", "frictionlab (exact ×10)"], [
-    ["simulated", f"{sim_s:g} s", f"{case_sim_s:g} s"],
-    ["wall time (median), per the scipy span", f"{scipy_wall:.2f} s", f"{ours_wall*1e3:.2f} ms"],
-    ["RMS tracking error", f"{r0['rms_error_m']:.6e} m", f"{case_rms:.6e} m" if abs(sim_s - case_sim_s) < 1e-6 * sim_s else "(other span)"],
-    ["speed-up", "", f"**{speedup:.0f}×** (target ≥ {SCIPY_SPEEDUP:.0f}×: {verdict(speedup >= SCIPY_SPEEDUP)})"],
-])}
-Equal work: the largest position difference between scipy's and frictionlab's trajectories is
-{r0['max_abs_theta_difference_m']:.3g} m over {r0['samples_compared']} samples ({100*r0['max_abs_theta_difference_m']/case_max:.3g} % of
-the case's largest tracking error, {case_max:.3g} m; tolerance 1 %: {"passed" if scipy_ok else "**failed**"}). For scale,
-frictionlab's default exact ×10 run differs from its own CVODE rtol 1e-10 run of the same quantised
-case by {ours_vs_ref:.3g} m.
+    md.append("""`bench/peer/scipy_peer.py` writes each case as a Python user would: the same equations, the
+controller with zero-order hold in a Python loop, and `scipy.integrate.solve_ivp` over each control
+period with a stiff method, parameters read from frictionlab's summary.json of the same case and
+span. Each scipy run (wall time of its loop, imports excluded) is followed by three runs of
+frictionlab's case in its own process (`frictionlab_memory_run`, wall time of `Scenario::run`, the
+case's default integrator); the speed-up is the ratio of the medians. Equal work: the largest
+position difference between the two trajectories must stay under 1 % of the case's largest
+tracking error; for scale, the table also gives frictionlab's own difference between its default
+integrator and CVODE at rtol 1e-10 on the same case.
 """)
+    prow = []
+    for pr in peers:
+        r0 = pr["scipy_runs"][0]
+        prow.append([pr["name"], f"{pr['simulated_s']:g} s", f"{r0['method']} rtol {r0['rtol']:g} atol {r0['atol']:g}",
+                     f"{pr['scipy_wall_s']:.2f} s", f"{pr['ours_wall_s']*1e3:.2f} ms "
+                     f"({pr['integrator']['method']} ×{pr['integrator']['substeps']})",
+                     f"**{pr['speedup']:.0f}×** ({'met' if pr['speedup'] >= SCIPY_SPEEDUP else 'missed'})",
+                     f"{pr['difference']:.3g} ({100*pr['difference']/pr['max_error']:.3g} % of {pr['max_error']:.3g}): "
+                     + ("passed" if pr["equal_work"] else "**failed**"),
+                     f"{pr['ours_vs_ref']:.3g}",
+                     f"{r0['rms_error_m']:.6e} / {pr['rms']:.6e}"])
+    md.append(table(["case", "simulated", "scipy method", "scipy wall (median)", "frictionlab wall (median)",
+                     f"speed-up (≥ {SCIPY_SPEEDUP:.0f}×)", "max position difference: equal work?",
+                     "frictionlab default vs CVODE", "RMS tracking error scipy / frictionlab"], prow))
 
     # ---- whole runs
     md.append("## Whole runs: `frictionlab reproduce`\n")
