@@ -48,7 +48,8 @@ Case from_parameters(const nlohmann::json& p) {
   const auto& fl = ff["model"]["lugre"];
   return {p["plant"]["inertia"], p["plant"]["damping"], lg["coulomb"], lg["stiction"], lg["stribeck_velocity"],
           lg["sigma0"], lg["sigma1"], lg["sigma2"], lg["strength_floor"],
-          p["reference"]["amplitude"], p["reference"]["frequency_Hz"], p["reference"]["phase"], p["reference"]["offset"],
+          p["reference"]["amplitude"], p["reference"]["frequency_Hz"], p["reference"].value("phase", 0.0),
+          p["reference"]["offset"],
           p["pid"]["kp"], p["pid"]["ki"], p["pid"]["kd"], ff["acceleration"], ff["friction"],
           fl["coulomb"], fl["stiction"], fl["stribeck_velocity"], fl["sigma2"],
           loop["control_period"], loop["duration"], loop["sensor"]["resolution"], loop["state_bound"],
