@@ -466,8 +466,8 @@ build/release/bench/frictionlab_memory_run mass_lugre_pid [a.b.c=value ...]
         krow.append([f"`{k}`", f"{v['cpu_ns']*1e-6:.2f}", f"{v['real_ns']*1e-6:.2f}", f"{v['realtime_factor']:.0f}×",
                      f"{v['realtime_factor']*v['cpu_ns']/v['real_ns']:.0f}×", "(baseline)"])
     md.append(table(["case", "CPU ms", "wall ms", "real-time factor (CPU)", "(wall)", f"≥ {REALTIME_FACTOR:.0f}×"], krow))
-    md.append("\nFlat baselines exist for core-lugre-ff/pid and ekbf-sim/A4.36mrad_pid (both reproduce frictionlab's "
-              "trajectory bit for bit). Not yet written: ekbf-rig (its PID + encoder loop is the core case's on the "
+    md.append("\nFlat baselines exist for core-lugre-ff/pid and ekbf-sim/A4.36mrad_pid (each reproduces frictionlab's "
+              "trajectory within 1e-12 of its magnitude; the check column gives the measured difference). Not yet written: ekbf-rig (its PID + encoder loop is the core case's on the "
               "rigid inertia, so the core ratio stands for it), feeddrive (the Eqs. 9-12 contour estimate and the "
               "Eqs. 13-19 contouring law are some 150 lines to flatten and match bit for bit) and feeddrive-ident "
               "(a sweep of constant-velocity runs and a Ceres fit, not a loop).\n")
