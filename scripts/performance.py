@@ -397,9 +397,12 @@ build/release/bench/frictionlab_memory_run mass_lugre_pid [a.b.c=value ...]
         crow.append([f"`{k}`", fmt_ns(v["cpu_ns"]), fmt_ns(v["median_ns"]), fmt_ns(v["p999_ns"]), fmt_ns(v["max_ns"]),
                      int(v["calls_timed"]), "met" if v["median_ns"] < COMPONENT_MEDIAN_NS else "**missed**"])
     md.append(table(["component", "mean (CPU)", "median", "p99.9", "max", "calls timed", "< 1 µs"], crow))
-    missing = [c for c in ("PID", "disturbance observer", "static friction compensator", "Dahl compensator",
-                           "Kalman GM order 1-3", "adaptive Dahl", "adaptive LuGre", "contour-error estimate",
-                           "SMC", "ASMC") if not any(c.split()[0].lower() in k.lower() for k in comp)]
+    expected = {"PID": "/pid", "disturbance observer": "disturbance_observer",
+                "static friction compensator": "static_compensator", "Dahl compensator": "dahl_compensator",
+                "Kalman GM order 1-3": "kalman_gm", "adaptive Dahl": "adaptive_dahl",
+                "adaptive LuGre": "adaptive_lugre", "contour-error estimate": "contour_estimate",
+                "SMC": "/smc", "ASMC": "/asmc"}
+    missing = [name for name, key in expected.items() if not any(key in k for k in comp)]
     if missing:
         md.append(f"\nNot yet benchmarked because not yet on main when this page was generated: "
                   f"{', '.join(missing)}. They are added to `bench/bench_components.cpp` as they land.\n")
