@@ -202,12 +202,20 @@ Scenario load_text(const std::string& text, const std::string& source, const std
   return detail::load_document(doc, std::move(origins), overrides);
 }
 
-const std::string* builtin_text(const std::string& name) {
-  for (const auto& [file, text] : detail::embedded_scenarios()) {
-    const std::string stem = std::filesystem::path(file).stem().string();
-    if (name == file || name == stem || name == stem + ".yaml") return &text;
+namespace {
+// The embedded file named "scenarios/x.yaml", "x.yaml" or "x"; nullptr when there is none.
+const std::pair<std::string, std::string>* find_builtin(const std::string& name) {
+  for (const auto& entry : detail::embedded_scenarios()) {
+    const std::string stem = std::filesystem::path(entry.first).stem().string();
+    if (name == entry.first || name == stem || name == stem + ".yaml") return &entry;
   }
   return nullptr;
+}
+}  // namespace
+
+const std::string* builtin_text(const std::string& name) {
+  const auto* entry = find_builtin(name);
+  return entry ? &entry->second : nullptr;
 }
 
 Scenario load(const std::string& path_or_builtin, const std::vector<std::string>& overrides) {
@@ -218,11 +226,7 @@ Scenario load(const std::string& path_or_builtin, const std::vector<std::string>
     if (!in && !in.eof()) throw InvalidParameter(fmt::format("cannot read scenario file '{}'", path_or_builtin));
     return load_text(ss.str(), path_or_builtin, overrides);
   }
-  for (const auto& [file, text] : detail::embedded_scenarios()) {
-    const std::string stem = std::filesystem::path(file).stem().string();
-    if (path_or_builtin == file || path_or_builtin == stem || path_or_builtin == stem + ".yaml")
-      return load_text(text, file, overrides);
-  }
+  if (const auto* entry = find_builtin(path_or_builtin)) return load_text(entry->second, entry->first, overrides);
   std::string names;
   for (const auto& [file, text] : detail::embedded_scenarios()) names += (names.empty() ? "" : ", ") + file;
   throw InvalidParameter(fmt::format("no scenario file '{}' (and no built-in of that name; built-ins: {})",
