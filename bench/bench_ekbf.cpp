@@ -54,18 +54,12 @@ void BM_estimator(benchmark::State& state, Make make) {
   });
 }
 
-estimate::FilterSettings form(estimate::FilterForm f) {
-  estimate::FilterSettings s;
-  s.form = f;
-  return s;
-}
-
 template <class Body, int Order>
 void register_kf(const std::string& body_name, const Body& body) {
   for (auto f : {estimate::FilterForm::kDiscrete, estimate::FilterForm::kContinuous}) {
     estimate::FrictionKfParams p;
     p.order = Order;
-    p.filter = form(f);
+    p.filter.form = f;  // the estimator's own defaults otherwise
     benchmark::RegisterBenchmark(
         ("BM_component/kalman_gm" + std::to_string(Order) + "/" + body_name + "/" + std::string(enum_name(f))).c_str(),
         [body, p](benchmark::State& st) { BM_estimator(st, [&] { return estimate::FrictionKf<Body, Order>(body, p); }); });
@@ -76,7 +70,7 @@ template <class Body>
 void register_adaptive_dahl(const std::string& body_name, const Body& body) {
   for (auto f : {estimate::FilterForm::kDiscrete, estimate::FilterForm::kContinuous}) {
     estimate::AdaptiveDahlParams p;
-    p.filter = form(f);
+    p.filter.form = f;  // the estimator's own defaults otherwise
     benchmark::RegisterBenchmark(("BM_component/adaptive_dahl/" + body_name + "/" + std::string(enum_name(f))).c_str(),
                                  [body, p](benchmark::State& st) {
                                    BM_estimator(st, [&] { return estimate::AdaptiveDahl<Body>(body, p); });

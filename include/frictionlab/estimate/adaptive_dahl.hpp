@@ -32,7 +32,9 @@ struct AdaptiveDahlParams {
   double initial_coulomb = 0.0;             // T̂c(0) [N m]: no prior knowledge of the level
   double initial_velocity_variance = 1e-4;  // [(rad/s)²]
   double initial_friction_variance = 1.0;   // P0 of T_f and Tc [(N m)²]
-  FilterSettings filter;
+  // Continuous form: 5 RK4 steps per period keep every ekbf-sim metric within 1e-4 of a
+  // 100-step reference (1 step is 18 % off in the friction estimate: sgn(ω̂) switches A).
+  FilterSettings filter{.substeps = 5};
 
   template <class Self, class V>
   static void fields(Self& s, V& v) {

@@ -33,7 +33,9 @@ struct FrictionKfParams {
   double qc_motion = 0.0;                    // Qc on the body's velocity states [(rad/s)²/s]
   double initial_velocity_variance = 1e-4;   // P0 of the velocities [(rad/s)²]
   double initial_friction_variance = 1.0;    // P0 of T_f and its derivatives [(N m/s^k)²]
-  FilterSettings filter;
+  // Continuous form: one RK4 step per period keeps every ekbf-sim metric within 3e-5 of a
+  // 100-step reference (the model is linear with one mode; P is smooth over a period).
+  FilterSettings filter{.substeps = 1};
 
   template <class Self, class V>
   static void fields(Self& s, V& v) {

@@ -145,10 +145,10 @@ Status kalman_bucy_step(const Model& model, const Matrix<M, N>& h, const Matrix<
   };
   const auto rates = [&](const Vector<N>& xs, const Matrix<N, N>& ps, const Vector<M>& y) noexcept {
     const Matrix<N, M> k = llt.solve(h * ps).transpose();  // P Hᵀ Rc⁻¹ (P symmetric)
-    const Matrix<N, N> f = model.jacobian(xs, u);
+    const Matrix<N, N> fp = model.jacobian(xs, u) * ps;  // P Fᵀ = (F P)ᵀ: one product, not two
     Rates r;
     r.dx = model.rate(xs, u) + k * (y - h * xs);
-    r.dp = f * ps + ps * f.transpose() + qc - k * rc * k.transpose();
+    r.dp = fp + fp.transpose() + qc - k * rc * k.transpose();
     return r;
   };
   for (int i = 0; i < substeps; ++i) {
