@@ -122,6 +122,32 @@ TEST(Cli, ReproduceQuickWritesReportJsonAndFigures) {
   fs::remove_all(dir);
 }
 
+TEST(Cli, ReproduceSetOverridesEveryCaseAndSaysSo) {
+  const fs::path dir = scratch("repro_set");
+  auto r = cli("reproduce core-lugre-ff --quick --quiet --set loop.integrator.substeps=3 --out " + (dir / "o").string(),
+               dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream in(dir / "o" / "core-lugre-ff" / "results.json");
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["overrides"], nlohmann::json::array({"loop.integrator.substeps=3"}));
+  for (const auto& c : j["cases"]) EXPECT_EQ(c["parameters"]["loop"]["integrator"]["substeps"], 3) << c["case"];
+  std::ifstream md(dir / "o" / "core-lugre-ff" / "report.md");
+  std::stringstream ss;
+  ss << md.rdbuf();
+  EXPECT_NE(ss.str().find("--set loop.integrator.substeps=3"), std::string::npos);
+  EXPECT_NE(ss.str().find("not the study's settings"), std::string::npos);
+
+  // A bad override names the study, the case, the key and the value, and nothing is written.
+  const fs::path bad = dir / "bad";
+  r = cli("reproduce core-lugre-ff --quick --quiet --set loop.integrator.substeps=0 --out " + bad.string(), dir);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("study core-lugre-ff, case pid: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("loop.integrator.substeps must be"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("got 0"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(bad));
+  fs::remove_all(dir);
+}
+
 TEST(Cli, ListShowsStudiesAndScenarios) {
   const fs::path dir = scratch("list");
   ASSERT_EQ(cli("list", dir).status, 0);

@@ -104,6 +104,7 @@ int main(int argc, char** argv) {
   repro->add_flag("--quick", opts.quick, "reduced durations (a smoke test of the machinery)");
   repro->add_flag("--traces", opts.traces, "write every case's trace CSV");
   repro->add_flag("--quiet", opts.quiet, "no progress on stderr");
+  repro->add_option("--set", opts.overrides, "override a field of every case: a.b.c=value (repeatable)");
 
   // ---- seed 000: `frictionlab identify LOG.csv` (Eq. 4 fit of a user's log) -------------------
   auto* ident = app.add_subcommand("identify", "fit the Eq. 4 friction model to a CSV log (velocity, force or current)");

@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -140,63 +141,102 @@ int reproduce(const std::vector<std::string>& names, const Options& options) {
     const Study* study;
     std::vector<Case> cases;
     std::vector<scenario::Scenario> scenarios;
+    std::vector<CaseResult> results;
+    std::size_t remaining = 0;  // cases not finished yet; guarded by `mutex`
   };
   std::vector<Planned> plan;
+  struct Task {
+    std::size_t study, index;
+  };
+  std::vector<Task> tasks;
   for (const Study* s : chosen) {
-    Planned p{s, s->cases(options), {}};
-    for (const auto& c : p.cases) {
+    Planned p{s, s->cases(options), {}, {}, 0};
+    for (auto& c : p.cases) {
+      c.overrides.insert(c.overrides.end(), options.overrides.begin(), options.overrides.end());
       try {
         p.scenarios.push_back(scenario::load(c.scenario, c.overrides));
       } catch (const InvalidParameter& e) {
         throw InvalidParameter(fmt::format("study {}, case {}: {}", s->name, c.id, e.what()));
       }
+      tasks.push_back({plan.size(), p.scenarios.size() - 1});
     }
+    p.results.resize(p.cases.size());
+    p.remaining = p.cases.size();
     plan.push_back(std::move(p));
   }
 
   const bool progress = !options.quiet && ::isatty(2);
+  std::mutex mutex;  // guards Planned::remaining, `finished` and the progress line
+  std::condition_variable study_done;
+  std::size_t finished = 0;
+  bool reporting = false;  // the progress line waits while a report prints on stdout
+  std::atomic<std::size_t> next{0};
+  const auto t0 = std::chrono::steady_clock::now();
+  auto worker = [&] {
+    for (std::size_t i = next++; i < tasks.size(); i = next++) {
+      Planned& p = plan[tasks[i].study];
+      const std::size_t k = tasks[i].index;
+      const Case& c = p.cases[k];
+      CaseResult& r = p.results[k];
+      scenario::RunOptions ro;
+      ro.keep_trace = c.keep_trace || options.traces;
+      r.spec = c;
+      r.parameters = p.scenarios[k].parameters;
+      try {
+        r.outcome = p.scenarios[k].run(ro);
+      } catch (const std::exception& e) {  // a run must not take the other cases down with it
+        r.outcome = scenario::Outcome{};
+        r.outcome.run.ok = false;
+        r.outcome.run.message = e.what();
+      }
+      if (!ro.keep_trace) {  // as documented in study.hpp: only kept traces outlive their case
+        r.outcome.trace = sim::Recorder{};
+        r.outcome.figures.clear();
+      }
+      std::lock_guard<std::mutex> lock(mutex);
+      ++finished;
+      if (progress && !reporting) {
+        std::fprintf(stderr, "\r%zu/%zu cases (%.1f s)", finished, tasks.size(),
+                     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+        std::fflush(stderr);
+      }
+      if (--p.remaining == 0) study_done.notify_one();
+    }
+  };
+  const std::size_t threads = std::min<std::size_t>(static_cast<std::size_t>(options.jobs), std::max<std::size_t>(tasks.size(), 1));
+  std::vector<std::thread> pool;
+  for (std::size_t t = 0; t < threads; ++t) pool.emplace_back(worker);
+  struct JoinPool {  // joins the workers however this function is left
+    std::vector<std::thread>& pool;
+    std::atomic<std::size_t>& next;
+    std::size_t end;
+    ~JoinPool() {
+      next = end;  // no new cases after an exception in a report
+      for (auto& th : pool) th.join();
+    }
+  } join{pool, next, tasks.size()};
+
   int status = 0;
   for (auto& p : plan) {
-    const std::size_t n = p.cases.size();
-    std::vector<CaseResult> results(n);
-    std::atomic<std::size_t> next{0}, done{0};
-    std::mutex progress_mutex;
-    const auto t0 = std::chrono::steady_clock::now();
-    auto worker = [&] {
-      for (std::size_t i = next++; i < n; i = next++) {
-        const Case& c = p.cases[i];
-        scenario::RunOptions ro;
-        ro.keep_trace = c.keep_trace || options.traces;
-        results[i].spec = c;
-        results[i].parameters = p.scenarios[i].parameters;
-        results[i].outcome = p.scenarios[i].run(ro);
-        if (!ro.keep_trace) {  // as documented in study.hpp: only kept traces outlive their case
-          results[i].outcome.trace = sim::Recorder{};
-          results[i].outcome.figures.clear();
-        }
-        const std::size_t d = ++done;
-        if (progress) {
-          std::lock_guard<std::mutex> lock(progress_mutex);
-          std::fprintf(stderr, "\r[%s] %zu/%zu cases", p.study->name.c_str(), d, n);
-          std::fflush(stderr);
-        }
-      }
-    };
-    const int threads = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(options.jobs), std::max<std::size_t>(n, 1)));
-    std::vector<std::thread> pool;
-    for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-    worker();
-    for (auto& th : pool) th.join();
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (progress) std::fprintf(stderr, "\r[%s] %zu cases in %.1f s\n", p.study->name.c_str(), n, seconds);
-
+    {
+      std::unique_lock<std::mutex> lock(mutex);
+      study_done.wait(lock, [&] { return p.remaining == 0; });
+      reporting = true;
+      if (progress) std::fprintf(stderr, "\r%-60s\r", "");  // the report's output starts on a clean line
+    }
+    auto& results = p.results;
     const std::filesystem::path dir = options.out / p.study->name;
     std::filesystem::create_directories(dir);
     ReportBuilder rb(dir, true);
     std::cout << "== " << p.study->title << " ==\n";
     rb.markdown("# " + p.study->title);
-    rb.markdown(fmt::format("frictionlab {} · `frictionlab reproduce {}`{}", kVersion, p.study->name,
-                            options.quick ? " --quick (reduced durations: numbers are not the full study's)" : ""));
+    std::string invocation = p.study->name;
+    if (options.quick) invocation += " --quick";
+    for (const auto& o : options.overrides) invocation += " --set " + o;
+    std::string caveat;
+    if (options.quick) caveat += " (--quick: reduced durations, numbers are not the full study's)";
+    if (!options.overrides.empty()) caveat += " (--set: every case overridden, not the study's settings)";
+    rb.markdown(fmt::format("frictionlab {} · `frictionlab reproduce {}`{}", kVersion, invocation, caveat));
     std::vector<std::string> failed;
     for (const auto& r : results)
       if (!r.ok()) failed.push_back(fmt::format("{}: {}", r.spec.id, r.outcome.run.message));
@@ -212,6 +252,7 @@ int reproduce(const std::vector<std::string>& names, const Options& options) {
     j["title"] = p.study->title;
     j["version"] = kVersion;
     j["quick"] = options.quick;
+    j["overrides"] = options.overrides;  // --set, applied to every case
     j["cases"] = nlohmann::json::array();
     for (const auto& r : results) {
       nlohmann::json c;
@@ -232,7 +273,13 @@ int reproduce(const std::vector<std::string>& names, const Options& options) {
     write_file_atomic(dir / "results.json", j.dump(2) + "\n");
     write_file_atomic(dir / "report.md", rb.markdown_text());
     std::cout << "report: " << (dir / "report.md").string() << "\n\n" << std::flush;
+    results = {};  // the kept traces of a finished study are not needed any more
+    std::lock_guard<std::mutex> lock(mutex);
+    reporting = false;
   }
+  if (progress)
+    std::fprintf(stderr, "%zu cases in %.1f s\n", tasks.size(),
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   return status;
 }
 

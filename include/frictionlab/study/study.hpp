@@ -46,6 +46,7 @@ struct Options {
   bool traces = false;   // write every case's trace CSV
   bool quiet = false;    // no progress on stderr
   int jobs = 1;
+  std::vector<std::string> overrides;  // a.b.c=value applied to every case after its own
 };
 
 // A table printed on stdout and written to the report.
@@ -85,8 +86,11 @@ void register_study(Study s);
 const std::vector<Study>& studies();
 const Study* find_study(const std::string& name);
 
-// Runs cases (in order of the list; results in the same order) and builds the report.
-// Returns 0 when every case ran, 1 when any failed. Throws InvalidParameter for bad input.
+// Runs the cases of all chosen studies on one pool of `jobs` threads (in list order, so a long
+// case of one study overlaps the next study's cases) while the calling thread builds each
+// study's report, in study order, as soon as that study's cases are done, then frees its
+// traces. Results do not depend on `jobs`. Returns 0 when every case ran, 1 when any failed.
+// Throws InvalidParameter for bad input, before anything runs.
 int reproduce(const std::vector<std::string>& names, const Options& options);
 
 // Helpers for report tables.
