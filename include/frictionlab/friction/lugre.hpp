@@ -56,6 +56,7 @@ struct LuGreState {
 };
 
 inline double strength(const LuGreParams& p, double v, double level = 1.0) noexcept {
+  if (p.stiction == p.coulomb) return level * p.coulomb;  // no Stribeck peak: skip the exp, same value
   const double r = v / p.stribeck_velocity;
   return level * (p.coulomb + (p.stiction - p.coulomb) * std::exp(-r * r));
 }

@@ -56,7 +56,9 @@ struct StribeckParams {
 // Eq. 4 for one parameter set.
 inline double force(const StribeckSet& p, double v, double level = 1.0, double band = 0.0) noexcept {
   const double s = signum(v, band);
-  const double stribeck = std::exp(-std::pow(std::fabs(v) / p.v_o, p.gamma));
+  if (p.beta2 == p.beta1) return level * p.beta1 * s + p.beta3 * v;  // no Stribeck peak: same value, no exp
+  const double r = std::fabs(v) / p.v_o;
+  const double stribeck = std::exp(-(p.gamma == 2.0 ? r * r : std::pow(r, p.gamma)));  // pow is the cost
   return level * (p.beta1 + (p.beta2 - p.beta1) * stribeck) * s + p.beta3 * v;
 }
 
