@@ -46,8 +46,15 @@ PEERS = [
     {"name": "ekbf-sim/A4.36mrad_pid, first 0.2 s", "case": "ekbf-sim", "scenario": "ekbf_sim",
      "sets": ["control.reference.amplitude=0.00436", "loop.duration=0.2"],
      "rms": "rms_error_rad", "max": "max_abs_error_rad", "quick_duration": "0.02"},
+    {"name": "ekbf-rig/unloaded_0.3Hz_pid_trial1, first 2 s, ideal sensor", "case": "ekbf-rig", "scenario": "ekbf_rig",
+     "sets": ["control.reference.frequency_Hz=0.3", "control.reference.offset=0.004936456274288827",
+              "plant.initial_angle=0.004936456274288827", "loop.seed=1", "loop.sensor.resolution=0", "loop.duration=2"],
+     "rms": "rms_error_rad", "max": "max_abs_error_rad", "quick_duration": "0.1"},
 ]
 
+
+# Why a study has no flat or peer baseline.
+NO_BASELINE_WHY = {"feeddrive-ident": "its cases are sweeps of constant-velocity runs and a Ceres fit, not one loop"}
 
 # Sub-step sweep: each study rerun with `--set loop.integrator.substeps=N`, compared case by case
 # with its N = SWEEP_REFERENCE run. Headline: the metric the study's comparisons are built on.
@@ -538,11 +545,13 @@ build/release/bench/frictionlab_memory_run mass_lugre_pid [a.b.c=value ...]
         krow.append([f"`{k}`", f"{v['cpu_ns']*1e-6:.2f}", f"{v['real_ns']*1e-6:.2f}", f"{v['realtime_factor']:.0f}×",
                      f"{v['realtime_factor']*v['cpu_ns']/v['real_ns']:.0f}×", "(baseline)"])
     md.append(table(["case", "CPU ms", "wall ms", "real-time factor (CPU)", "(wall)", f"≥ {REALTIME_FACTOR:.0f}×"], krow))
-    md.append("\nFlat baselines exist for core-lugre-ff/pid and ekbf-sim/A4.36mrad_pid (each reproduces frictionlab's "
-              "trajectory within 1e-12 of its magnitude; the check column gives the measured difference). Not yet written: ekbf-rig (its PID + encoder loop is the core case's on the "
-              "rigid inertia, so the core ratio stands for it), feeddrive (the Eqs. 9-12 contour estimate and the "
-              "Eqs. 13-19 contouring law are some 150 lines to flatten and match bit for bit) and feeddrive-ident "
-              "(a sweep of constant-velocity runs and a Ceres fit, not a loop).\n")
+    case_studies = sorted({k.split("/")[1] for k in rows if k.startswith("BM_case/")})
+    flat_studies = {k.split("/")[0] for k in flat_ratios}
+    no_flat = [st for st in case_studies if st not in flat_studies]
+    md.append("\nFlat baselines exist for " + ", ".join(sorted(flat_ratios)) + " (each reproduces frictionlab's "
+              "trajectory within 1e-12 of its magnitude; the check column gives the measured difference)." +
+              (" None for " + "; ".join(f"{st} ({NO_BASELINE_WHY.get(st, 'not written yet')})" for st in no_flat) +
+               "." if no_flat else "") + "\n")
     md.append("\n" + table(["case", "frictionlab / flat (CPU)", "(wall)", f"≤ {FLAT_RATIO}×", "equal-work check"],
                            [[k, f"{c:.2f}", f"{w:.2f}", "met" if c <= FLAT_RATIO else "**missed**",
                              context.get(f"flat_check/{k}", "not checked")] for k, (c, w) in flat_ratios.items()]))
@@ -557,10 +566,16 @@ frictionlab's case in its own process (`frictionlab_memory_run`, wall time of `S
 case's default integrator); the speed-up is the ratio of the medians. Equal work: the largest
 position difference between the two trajectories must stay under 1 % of the case's largest
 tracking error; for scale, the table also gives frictionlab's own difference between its default
-integrator and CVODE at rtol 1e-10 on the same case. Peer baselines exist for the core case and
-ekbf-sim; ekbf-rig shares the core case's structure (PID on an encoder, one inertia with LuGre),
-and feeddrive has none yet (its contouring controller would have to be rewritten in Python).
+integrator and CVODE at rtol 1e-10 on the same case. A case whose encoder is coarse against its
+tracking error (ekbf-rig: one count is 6.3 mrad, the error a few mrad) runs with an ideal sensor
+on both sides: there a rounding-level difference flips counts and the trajectories part by a
+count whatever the integrators, so the comparison would not be of equal work.
 """)
+    peer_studies = {pr["name"].split("/")[0] for pr in peers}
+    no_peer = [st for st in case_studies if st not in peer_studies]
+    if no_peer:
+        md.append("No peer baseline for " + "; ".join(f"{st} ({NO_BASELINE_WHY.get(st, 'not written yet')})"
+                                                      for st in no_peer) + ".\n")
     prow = []
     for pr in peers:
         r0 = pr["scipy_runs"][0]

@@ -5,6 +5,9 @@
             quantised position with acceleration feedforward.
   ekbf-sim  ekbf-sim/A4.36mrad_pid: the two-body gear train (seed 001 Eqs. 10-13) with LuGre at
             the load and its level schedule (Eqs. 14-15), PID of Eq. 9, ideal sensor, 10 kHz.
+  ekbf-rig  ekbf-rig/unloaded_0.3Hz_pid_trial1: the rig's disk (seed 001 Eqs. 1, 8) as one inertia
+            with LuGre friction, started at the reference's offset, a 1000-count encoder, PID of
+            Eq. 9 with acceleration feedforward, 1 kHz.
 
 Zero-order hold at the control period, and the plant integrated between samples by
 scipy.integrate.solve_ivp with a stiff method (BDF by default). The parameters are read from
@@ -28,7 +31,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 
-def pid_zoh_loop(rhs, x, angle, measure, A, w, pid, acc_gain, T, duration, method, rtol, atol):
+def pid_zoh_loop(rhs, x, angle, measure, A, w, pid, acc_gain, T, duration, method, rtol, atol, offset=0.0):
     """The sampled loop: PID on the measured error (backward-difference derivative, rectangle-rule
     integral, no derivative kick on the first sample) plus acc_gain * the reference acceleration,
     held over each period while solve_ivp integrates the plant."""
@@ -37,7 +40,7 @@ def pid_zoh_loop(rhs, x, angle, measure, A, w, pid, acc_gain, T, duration, metho
     theta_log, err_log = [], []
     for k in range(n + 1):
         t = k * T
-        r = A * math.sin(w * t)
+        r = offset + A * math.sin(w * t)
         e = r - measure(x)
         de = 0.0 if prev_e is None else (e - prev_e) / T
         prev_e = e
@@ -54,27 +57,34 @@ def pid_zoh_loop(rhs, x, angle, measure, A, w, pid, acc_gain, T, duration, metho
     return np.array(theta_log), np.array(err_log)
 
 
-def simulate_core(p, method, rtol, atol, duration):
-    plant, loop = p["plant"], p["loop"]
-    lg = plant["friction"]["lugre"]
-    m, B = plant["inertia"], plant["damping"]
+def inertia_lugre_rhs(plant):
+    """One inertia (mass) with viscous damping and LuGre friction at a constant level of 1."""
+    lg, lv = plant["friction"]["lugre"], plant["friction"]["level"]
+    assert lv["amplitude"] == 0.0 and lv["offset"] == 1.0, "this baseline has a constant friction level"
+    J, B = plant["inertia"], plant["damping"]
     Tc, Ts, vs = lg["coulomb"], lg["stiction"], lg["stribeck_velocity"]
     s0, s1, s2 = lg["sigma0"], lg["sigma1"], lg["sigma2"]
     g_floor = lg["strength_floor"] * max(Ts, Tc)
-    ref, pid, ff = p["reference"], p["pid"], p["feedforward"]
-    A, w = ref["amplitude"], 2 * math.pi * ref["frequency_Hz"]
-    T = loop["control_period"]
-    q = loop["sensor"]["resolution"]
-    assert not ff["friction"], "this baseline is the case without friction feedforward"
 
     def rhs(t, x, u):
         theta, omega, z = x
         g = Tc + (Ts - Tc) * math.exp(-(omega / vs) ** 2)
         zdot = omega - s0 * abs(omega) * z / max(g, g_floor)
         F = s0 * z + s1 * zdot + s2 * omega
-        return [omega, (u - B * omega - F) / m, zdot]
+        return [omega, (u - B * omega - F) / J, zdot]
 
-    acc_gain = m if ff["acceleration"] else 0.0
+    return rhs
+
+
+def simulate_core(p, method, rtol, atol, duration):
+    plant, loop = p["plant"], p["loop"]
+    ref, pid, ff = p["reference"], p["pid"], p["feedforward"]
+    A, w = ref["amplitude"], 2 * math.pi * ref["frequency_Hz"]
+    T = loop["control_period"]
+    q = loop["sensor"]["resolution"]
+    assert not ff["friction"], "this baseline is the case without friction feedforward"
+    rhs = inertia_lugre_rhs(plant)
+    acc_gain = plant["inertia"] if ff["acceleration"] else 0.0
     measure = (lambda x: q * round(x[0] / q)) if q > 0 else (lambda x: x[0])
     return pid_zoh_loop(rhs, np.zeros(3), 0, measure, A, w, pid, acc_gain, T, duration, method, rtol, atol)
 
@@ -107,7 +117,21 @@ def simulate_ekbf_sim(p, method, rtol, atol, duration):
                         method, rtol, atol)
 
 
-CASES = {"core": simulate_core, "ekbf-sim": simulate_ekbf_sim}
+def simulate_ekbf_rig(p, method, rtol, atol, duration):
+    plant, loop = p["plant"], p["loop"]
+    ref, pid = p["control"]["reference"], p["control"]["pid"]
+    A, w = ref["amplitude"], 2 * math.pi * ref["frequency_Hz"]
+    T = loop["control_period"]
+    q = loop["sensor"]["resolution"]
+    assert p["compensator"]["type"] == "none", "this baseline is the uncompensated case"
+    rhs = inertia_lugre_rhs(plant)
+    measure = (lambda x: q * round(x[0] / q)) if q > 0 else (lambda x: x[0])
+    x0 = np.array([plant["initial_angle"], plant["initial_velocity"], 0.0])
+    return pid_zoh_loop(rhs, x0, 0, measure, A, w, pid, pid["feedforward_inertia"], T, duration, method, rtol, atol,
+                        offset=ref["offset"])
+
+
+CASES = {"core": simulate_core, "ekbf-sim": simulate_ekbf_sim, "ekbf-rig": simulate_ekbf_rig}
 
 
 def main():
