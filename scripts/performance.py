@@ -54,7 +54,8 @@ PEERS = [
 
 
 # Why a study has no flat or peer baseline.
-NO_BASELINE_WHY = {"feeddrive-ident": "its cases are sweeps of constant-velocity runs and a Ceres fit, not one loop"}
+NO_BASELINE_WHY = {"feeddrive-ident": "not written: a sweep of 50 runs of 5 s, each a PD + observer loop on one LuGre "
+                                      "axis, the same stiff-friction work as the core and ekbf-rig peers"}
 
 # Sub-step sweep: each study rerun with `--set loop.integrator.substeps=N`, compared case by case
 # with its N = SWEEP_REFERENCE run. Headline: the metric the study's comparisons are built on.
@@ -391,10 +392,9 @@ build/release/bench/frictionlab_memory_run mass_lugre_pid [a.b.c=value ...]
     flats = {k: v for k, v in rows.items() if k.startswith("BM_flat/")}
     worst_comp = max((v["median_ns"] for v in comp.values()), default=float("nan"))
     rt_all = {k: v["realtime_factor"] for k, v in cases.items()}
-    # feeddrive-ident cases are sweeps of many constant-velocity runs: loop.duration is one run's span,
-    # so their factor is not a real-time factor of the case and is left out of the verdict.
-    rt_cpu = {k: v["realtime_factor"] for k, v in cases.items()
-              if v.get("fixed_step", 1.0) > 0.5 and not k.startswith("BM_case/feeddrive-ident/")}
+    # feeddrive-ident cases are sweeps of constant-velocity runs: their simulated time is the sweep's
+    # (runs x (settle + average), bench/bench_cases.cpp), the fit included in the time.
+    rt_cpu = {k: v["realtime_factor"] for k, v in cases.items() if v.get("fixed_step", 1.0) > 0.5}
     rt_wall = {k: v["realtime_factor"] * v["cpu_ns"] / v["real_ns"] for k, v in cases.items()}
     flat_ratios = {}
     for k, v in flats.items():
@@ -539,7 +539,6 @@ build/release/bench/frictionlab_memory_run mass_lugre_pid [a.b.c=value ...]
         fixed = k in rt_cpu
         krow.append([f"`{k}`", f"{v['cpu_ns']*1e-6:.2f}", f"{v['real_ns']*1e-6:.2f}", f"{rt_all[k]:.0f}×",
                      f"{rt_wall[k]:.0f}×", ("met" if rt_all[k] >= REALTIME_FACTOR else "**missed**") if fixed
-                     else "(identification sweep: one run's span)" if "feeddrive-ident" in k
                      else "(CVODE reference variant)"])
     for k, v in sorted(flats.items()):
         krow.append([f"`{k}`", f"{v['cpu_ns']*1e-6:.2f}", f"{v['real_ns']*1e-6:.2f}", f"{v['realtime_factor']:.0f}×",

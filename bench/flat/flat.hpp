@@ -30,6 +30,7 @@ std::vector<FlatBaseline> flat_baselines();
 FlatBaseline flat_core_lugre_pid();  // core-lugre-ff/pid
 FlatBaseline flat_ekbf_sim_pid();    // ekbf-sim/A4.36mrad_pid (seed 001, uncompensated)
 FlatBaseline flat_ekbf_rig_pid();    // ekbf-rig/unloaded_0.3Hz_pid_trial1 (seed 001 rig, uncompensated)
+FlatBaseline flat_feeddrive_ident_paper_encoder();  // feeddrive-ident/paper_encoder (seed 000 Sec. II sweep)
 
 // Compares frictionlab's recorded `column` with the baseline's, and a metric. The same equations
 // in the same order agree to rounding; the tolerance, 1e-12 of the signal's largest magnitude,

@@ -39,6 +39,7 @@ std::vector<FlatBaseline> flat_baselines() {
   std::vector<FlatBaseline> all{flat_core_lugre_pid()};
   if (study::find_study("ekbf-sim")) all.push_back(flat_ekbf_sim_pid());
   if (study::find_study("ekbf-rig")) all.push_back(flat_ekbf_rig_pid());
+  if (study::find_study("feeddrive-ident")) all.push_back(flat_feeddrive_ident_paper_encoder());
   return all;
 }
 
