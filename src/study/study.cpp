@@ -203,18 +203,18 @@ int reproduce(const std::vector<std::string>& names, const Options& options) {
       if (--p.remaining == 0) study_done.notify_one();
     }
   };
-  const std::size_t threads = std::min<std::size_t>(static_cast<std::size_t>(options.jobs), std::max<std::size_t>(tasks.size(), 1));
   std::vector<std::thread> pool;
-  for (std::size_t t = 0; t < threads; ++t) pool.emplace_back(worker);
   struct JoinPool {  // joins the workers however this function is left
     std::vector<std::thread>& pool;
     std::atomic<std::size_t>& next;
     std::size_t end;
     ~JoinPool() {
-      next = end;  // no new cases after an exception in a report
+      next = end;  // no new cases after an exception (in a report, or starting a thread)
       for (auto& th : pool) th.join();
     }
   } join{pool, next, tasks.size()};
+  const std::size_t threads = std::min(static_cast<std::size_t>(options.jobs), std::max<std::size_t>(tasks.size(), 1));
+  for (std::size_t t = 0; t < threads; ++t) pool.emplace_back(worker);
 
   int status = 0;
   for (auto& p : plan) {
