@@ -5,7 +5,8 @@ find_package(benchmark REQUIRED)
 
 add_executable(frictionlab_bench
   bench_main.cpp harness.cpp cases.cpp bench_friction.cpp bench_plant.cpp bench_components.cpp bench_cases.cpp bench_ekbf.cpp bench_feeddrive.cpp
-  flat/flat_common.cpp flat/flat_core.cpp flat/flat_ekbf_sim.cpp)
+  flat/flat_common.cpp flat/flat_core.cpp flat/flat_ekbf_sim.cpp
+  flat/flat_feeddrive.cpp)
 target_include_directories(frictionlab_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(frictionlab_bench PRIVATE frictionlab::frictionlab benchmark::benchmark frictionlab_warnings)
 

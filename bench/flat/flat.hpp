@@ -29,6 +29,7 @@ std::vector<FlatBaseline> flat_baselines();
 
 FlatBaseline flat_core_lugre_pid();  // core-lugre-ff/pid
 FlatBaseline flat_ekbf_sim_pid();    // ekbf-sim/A4.36mrad_pid (seed 001, uncompensated)
+FlatBaseline flat_feeddrive_smc();   // feeddrive/smc (seed 000, SMC without compensator or observer)
 
 // Compares frictionlab's recorded `column` with the baseline's, and a metric. The same equations
 // in the same order agree to rounding; the tolerance, 1e-12 of the signal's largest magnitude,

@@ -38,6 +38,7 @@ bool compare_trace(const scenario::Outcome& o, const std::string& column, const 
 std::vector<FlatBaseline> flat_baselines() {
   std::vector<FlatBaseline> all{flat_core_lugre_pid()};
   if (study::find_study("ekbf-sim")) all.push_back(flat_ekbf_sim_pid());
+  if (study::find_study("feeddrive")) all.push_back(flat_feeddrive_smc());
   return all;
 }
 
