@@ -39,13 +39,19 @@ REPRODUCE_RSS_MB = 200.0
 
 # Peer baselines (bench/peer/scipy_peer.py CASE): frictionlab's scenario, overrides and metrics
 # of the same case. ekbf-sim runs 10 kHz for 10 s: 100 000 solve_ivp calls would take minutes
-# in Python, so both sides run its first 0.2 s.
+# in Python, so both sides run its first 0.2 s. `column` is the trace.csv position compared
+# (default "theta [rad]"); `metric_scale` converts the case's metrics to the peer's SI units
+# (feeddrive reports µm; its RMS is of the Eq. 21 contour error, its equal-work scale the largest
+# x tracking error, since q_x is compared).
 PEERS = [
     {"name": "core-lugre-ff/pid", "case": "core", "scenario": "mass_lugre_pid", "sets": [],
      "rms": "rms_error_m", "max": "max_abs_error_m", "quick_duration": "0.2"},
     {"name": "ekbf-sim/A4.36mrad_pid, first 0.2 s", "case": "ekbf-sim", "scenario": "ekbf_sim",
      "sets": ["control.reference.amplitude=0.00436", "loop.duration=0.2"],
      "rms": "rms_error_rad", "max": "max_abs_error_rad", "quick_duration": "0.02"},
+    {"name": "feeddrive/smc", "case": "feeddrive", "scenario": "feeddrive_circle", "sets": [],
+     "rms": "contour_error_rms_um", "max": "tracking_error_max_x_um", "metric_scale": 1e-6,
+     "column": "q_x [m]", "quick_duration": "0.5"},
 ]
 
 
@@ -256,12 +262,13 @@ def main():
                 ours_ms.append(json.loads(sh([memrun, peer["scenario"]] + sets).stdout)["run_ms"])
         with open(os.path.join(case_dir, "summary.json")) as f:
             summary = json.load(f)
-        th_exact = trace_column(os.path.join(case_dir, "trace.csv"), "theta [rad]")
-        th_ref = trace_column(os.path.join(ref_dir, "trace.csv"), "theta [rad]")
+        column, scale = peer.get("column", "theta [rad]"), peer.get("metric_scale", 1.0)
+        th_exact = trace_column(os.path.join(case_dir, "trace.csv"), column)
+        th_ref = trace_column(os.path.join(ref_dir, "trace.csv"), column)
         peers.append(dict(peer, scipy_runs=scipy_runs, ours_ms=ours_ms,
                           simulated_s=summary["parameters"]["loop"]["duration"],
                           integrator=summary["parameters"]["loop"]["integrator"],
-                          rms=summary["metrics"][peer["rms"]], max_error=summary["metrics"][peer["max"]],
+                          rms=scale * summary["metrics"][peer["rms"]], max_error=scale * summary["metrics"][peer["max"]],
                           ours_vs_ref=max(abs(x - y) for x, y in zip(th_exact, th_ref))))
     raw["scipy"] = peers
 
@@ -399,7 +406,7 @@ build/release/bench/frictionlab_memory_run mass_lugre_pid [a.b.c=value ...]
         pr["ours_wall_s"] = statistics.median(pr["ours_ms"]) * 1e-3
         pr["speedup"] = pr["scipy_wall_s"] / pr["ours_wall_s"]
         r0 = pr["scipy_runs"][0]
-        pr["difference"] = r0["max_abs_theta_difference_m"]
+        pr["difference"] = r0["max_abs_position_difference"]
         pr["equal_work"] = pr["difference"] <= 0.01 * pr["max_error"]
     speedup = min(pr["speedup"] for pr in peers)
     all_runs = [w for w in whole if w["study"] == "all"]
@@ -538,10 +545,11 @@ build/release/bench/frictionlab_memory_run mass_lugre_pid [a.b.c=value ...]
         krow.append([f"`{k}`", f"{v['cpu_ns']*1e-6:.2f}", f"{v['real_ns']*1e-6:.2f}", f"{v['realtime_factor']:.0f}×",
                      f"{v['realtime_factor']*v['cpu_ns']/v['real_ns']:.0f}×", "(baseline)"])
     md.append(table(["case", "CPU ms", "wall ms", "real-time factor (CPU)", "(wall)", f"≥ {REALTIME_FACTOR:.0f}×"], krow))
-    md.append("\nFlat baselines exist for core-lugre-ff/pid and ekbf-sim/A4.36mrad_pid (each reproduces frictionlab's "
-              "trajectory within 1e-12 of its magnitude; the check column gives the measured difference). Not yet written: ekbf-rig (its PID + encoder loop is the core case's on the "
-              "rigid inertia, so the core ratio stands for it), feeddrive (the Eqs. 9-12 contour estimate and the "
-              "Eqs. 13-19 contouring law are some 150 lines to flatten and match bit for bit) and feeddrive-ident "
+    md.append("\nFlat baselines exist for core-lugre-ff/pid, ekbf-sim/A4.36mrad_pid and feeddrive/smc (each "
+              "reproduces frictionlab's trajectory within 1e-12 of its magnitude; the check column gives the measured "
+              "difference; feeddrive's flattens the Eqs. 9-12 contour estimate and the Eqs. 13-19 contouring law). "
+              "Not yet written: ekbf-rig (its PID + encoder loop is the core case's on the "
+              "rigid inertia, so the core ratio stands for it) and feeddrive-ident "
               "(a sweep of constant-velocity runs and a Ceres fit, not a loop).\n")
     md.append("\n" + table(["case", "frictionlab / flat (CPU)", "(wall)", f"≤ {FLAT_RATIO}×", "equal-work check"],
                            [[k, f"{c:.2f}", f"{w:.2f}", "met" if c <= FLAT_RATIO else "**missed**",
@@ -557,9 +565,10 @@ frictionlab's case in its own process (`frictionlab_memory_run`, wall time of `S
 case's default integrator); the speed-up is the ratio of the medians. Equal work: the largest
 position difference between the two trajectories must stay under 1 % of the case's largest
 tracking error; for scale, the table also gives frictionlab's own difference between its default
-integrator and CVODE at rtol 1e-10 on the same case. Peer baselines exist for the core case and
-ekbf-sim; ekbf-rig shares the core case's structure (PID on an encoder, one inertia with LuGre),
-and feeddrive has none yet (its contouring controller would have to be rewritten in Python).
+integrator and CVODE at rtol 1e-10 on the same case. Peer baselines exist for the core case,
+ekbf-sim and feeddrive/smc (its contour estimate and SMC law rewritten with numpy, compared on
+q_x against 1 % of the largest x tracking error); ekbf-rig shares the core case's structure (PID
+on an encoder, one inertia with LuGre).
 """)
     prow = []
     for pr in peers:
@@ -574,7 +583,7 @@ and feeddrive has none yet (its contouring controller would have to be rewritten
                      f"{r0['rms_error_m']:.6e} / {pr['rms']:.6e}"])
     md.append(table(["case", "simulated", "scipy method", "scipy wall (median)", "frictionlab wall (median)",
                      f"speed-up (≥ {SCIPY_SPEEDUP:.0f}×)", "max position difference: equal work?",
-                     "frictionlab default vs CVODE", "RMS tracking error scipy / frictionlab"], prow))
+                     "frictionlab default vs CVODE", "RMS error scipy / frictionlab (tracking; feeddrive: contour)"], prow))
 
     # ---- whole runs
     md.append("## Whole runs: `frictionlab reproduce`\n")
