@@ -39,7 +39,10 @@ REPRODUCE_RSS_MB = 200.0
 
 # Peer baselines (bench/peer/scipy_peer.py CASE): frictionlab's scenario, overrides and metrics
 # of the same case. ekbf-sim runs 10 kHz for 10 s: 100 000 solve_ivp calls would take minutes
-# in Python, so both sides run its first 0.2 s.
+# in Python, so both sides run its first 0.2 s. `column` is the trace.csv position compared
+# (default "theta [rad]"); `metric_scale` converts the case's metrics to the peer's SI units
+# (feeddrive reports µm; its RMS is of the Eq. 21 contour error, its equal-work scale the largest
+# x tracking error, since q_x is compared).
 PEERS = [
     {"name": "core-lugre-ff/pid", "case": "core", "scenario": "mass_lugre_pid", "sets": [],
      "rms": "rms_error_m", "max": "max_abs_error_m", "quick_duration": "0.2"},
@@ -50,6 +53,9 @@ PEERS = [
      "sets": ["control.reference.frequency_Hz=0.3", "control.reference.offset=0.004936456274288827",
               "plant.initial_angle=0.004936456274288827", "loop.seed=1", "loop.sensor.resolution=0", "loop.duration=2"],
      "rms": "rms_error_rad", "max": "max_abs_error_rad", "quick_duration": "0.1"},
+    {"name": "feeddrive/smc", "case": "feeddrive", "scenario": "feeddrive_circle", "sets": [],
+     "rms": "contour_error_rms_um", "max": "tracking_error_max_x_um", "metric_scale": 1e-6,
+     "column": "q_x [m]", "quick_duration": "0.5"},
 ]
 
 
@@ -264,12 +270,13 @@ def main():
                 ours_ms.append(json.loads(sh([memrun, peer["scenario"]] + sets).stdout)["run_ms"])
         with open(os.path.join(case_dir, "summary.json")) as f:
             summary = json.load(f)
-        th_exact = trace_column(os.path.join(case_dir, "trace.csv"), "theta [rad]")
-        th_ref = trace_column(os.path.join(ref_dir, "trace.csv"), "theta [rad]")
+        column, scale = peer.get("column", "theta [rad]"), peer.get("metric_scale", 1.0)
+        th_exact = trace_column(os.path.join(case_dir, "trace.csv"), column)
+        th_ref = trace_column(os.path.join(ref_dir, "trace.csv"), column)
         peers.append(dict(peer, scipy_runs=scipy_runs, ours_ms=ours_ms,
                           simulated_s=summary["parameters"]["loop"]["duration"],
                           integrator=summary["parameters"]["loop"]["integrator"],
-                          rms=summary["metrics"][peer["rms"]], max_error=summary["metrics"][peer["max"]],
+                          rms=scale * summary["metrics"][peer["rms"]], max_error=scale * summary["metrics"][peer["max"]],
                           ours_vs_ref=max(abs(x - y) for x, y in zip(th_exact, th_ref))))
     raw["scipy"] = peers
 
@@ -406,7 +413,7 @@ build/release/bench/frictionlab_memory_run mass_lugre_pid [a.b.c=value ...]
         pr["ours_wall_s"] = statistics.median(pr["ours_ms"]) * 1e-3
         pr["speedup"] = pr["scipy_wall_s"] / pr["ours_wall_s"]
         r0 = pr["scipy_runs"][0]
-        pr["difference"] = r0["max_abs_theta_difference_m"]
+        pr["difference"] = r0["max_abs_position_difference"]
         pr["equal_work"] = pr["difference"] <= 0.01 * pr["max_error"]
     speedup = min(pr["speedup"] for pr in peers)
     all_runs = [w for w in whole if w["study"] == "all"]
@@ -568,7 +575,9 @@ tracking error; for scale, the table also gives frictionlab's own difference bet
 integrator and CVODE at rtol 1e-10 on the same case. A case whose encoder is coarse against its
 tracking error (ekbf-rig: one count is 6.3 mrad, the error a few mrad) runs with an ideal sensor
 on both sides: there a rounding-level difference flips counts and the trajectories part by a
-count whatever the integrators, so the comparison would not be of equal work.
+count whatever the integrators, so the comparison would not be of equal work. The feeddrive
+peer rewrites the Eqs. 9-12 contour estimate and the SMC law with numpy and is compared on q_x
+against 1 % of the largest x tracking error.
 """)
     peer_studies = {pr["name"].split("/")[0] for pr in peers}
     no_peer = [st for st in case_studies if st not in peer_studies]
@@ -588,7 +597,7 @@ count whatever the integrators, so the comparison would not be of equal work.
                      f"{r0['rms_error_m']:.6e} / {pr['rms']:.6e}"])
     md.append(table(["case", "simulated", "scipy method", "scipy wall (median)", "frictionlab wall (median)",
                      f"speed-up (≥ {SCIPY_SPEEDUP:.0f}×)", "max position difference: equal work?",
-                     "frictionlab default vs CVODE", "RMS tracking error scipy / frictionlab"], prow))
+                     "frictionlab default vs CVODE", "RMS error scipy / frictionlab (tracking; feeddrive: contour)"], prow))
 
     # ---- whole runs
     md.append("## Whole runs: `frictionlab reproduce`\n")

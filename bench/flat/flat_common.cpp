@@ -40,6 +40,7 @@ std::vector<FlatBaseline> flat_baselines() {
   if (study::find_study("ekbf-sim")) all.push_back(flat_ekbf_sim_pid());
   if (study::find_study("ekbf-rig")) all.push_back(flat_ekbf_rig_pid());
   if (study::find_study("feeddrive-ident")) all.push_back(flat_feeddrive_ident_paper_encoder());
+  if (study::find_study("feeddrive")) all.push_back(flat_feeddrive_smc());
   return all;
 }
 
