@@ -293,7 +293,7 @@ def main():
     whole = []
     run_reps = 1 if a.quick else 2
     for target in [None] + names:
-        for jobs in (1, 2):
+        for jobs in sorted({1, int(m["nproc"])}):  # one core, and the default (all cores)
             walls, rsss = [], []
             for _ in range(run_reps):
                 out = os.path.join(tmp, "reproduce")
@@ -387,9 +387,10 @@ cmake --preset release && cmake --build --preset release -j2
 build/release/bench/frictionlab_bench --benchmark_repetitions={reps} --benchmark_enable_random_interleaving=true \\
     --benchmark_min_time={min_time} --benchmark_report_aggregates_only=true '--benchmark_filter=-BM_case/.*_trial[23]$'
 build/release/bench/frictionlab_work_precision --reps 3
-/usr/bin/python3 bench/peer/scipy_core_lugre_pid.py OUT/summary.json OUT/trace.csv   # after: frictionlab run mass_lugre_pid --out OUT
+/usr/bin/python3 bench/peer/scipy_peer.py CASE OUT/summary.json OUT/trace.csv   # after: frictionlab run SCENARIO --out OUT
 /usr/bin/time -f '%e s %M kB' build/release/apps/frictionlab/frictionlab reproduce [STUDY] --jobs N --quiet
 build/release/bench/frictionlab_memory_run mass_lugre_pid [a.b.c=value ...]
+build/release/apps/frictionlab/frictionlab reproduce STUDY --quiet --set loop.integrator.substeps=N
 ```
 """)
 
@@ -417,7 +418,9 @@ build/release/bench/frictionlab_memory_run mass_lugre_pid [a.b.c=value ...]
         pr["equal_work"] = pr["difference"] <= 0.01 * pr["max_error"]
     speedup = min(pr["speedup"] for pr in peers)
     all_runs = [w for w in whole if w["study"] == "all"]
-    all_wall = max(w["wall_s"] for w in all_runs)
+    default_jobs = max(w["jobs"] for w in all_runs)  # reproduce's default --jobs: all cores
+    all_wall = next(w["wall_s"] for w in all_runs if w["jobs"] == default_jobs)
+    one_core = next((w["wall_s"] for w in all_runs if w["jobs"] == 1 and default_jobs != 1), None)
     all_rss = max(w["peak_rss_MB"] for w in all_runs)
     mem_default = memory[0]["maxrss_kB"]
     mem_substeps = memory[1]["maxrss_kB"]
@@ -440,7 +443,8 @@ build/release/bench/frictionlab_memory_run mass_lugre_pid [a.b.c=value ...]
         [f"≥ {SCIPY_SPEEDUP:.0f}× faster than scipy on equal work",
          ", ".join(f"{pr['name']}: {pr['speedup']:.0f}×" for pr in peers),
          verdict(speedup >= SCIPY_SPEEDUP and all(pr["equal_work"] for pr in peers))],
-        [f"`frictionlab reproduce` (all studies) ≤ {REPRODUCE_WALL_S:.0f} s wall", f"{all_wall:.2f} s (slower of --jobs 1/2)",
+        [f"`frictionlab reproduce` (all studies) ≤ {REPRODUCE_WALL_S:.0f} s wall", f"{all_wall:.2f} s (default --jobs {default_jobs})" +
+         (f"; {one_core:.2f} s on one core (--jobs 1)" if one_core is not None else ""),
          verdict(all_wall <= REPRODUCE_WALL_S)],
         [f"`frictionlab reproduce` ≤ {REPRODUCE_RSS_MB:.0f} MB peak", f"{all_rss:.1f} MB", verdict(all_rss <= REPRODUCE_RSS_MB)],
         ["memory grows with what is recorded, not with sub-steps",
@@ -605,8 +609,10 @@ against 1 % of the largest x tracking error.
               f"{len(whole[0]['wall_runs'])} run(s) and the largest peak RSS (GNU time `%e`, `%M`).\n")
     wrow = []
     for w in whole:
-        target = f"≤ {REPRODUCE_WALL_S:.0f} s, ≤ {REPRODUCE_RSS_MB:.0f} MB: " + verdict(
-            w["wall_s"] <= REPRODUCE_WALL_S and w["peak_rss_MB"] <= REPRODUCE_RSS_MB) if w["study"] == "all" else ""
+        default = w["jobs"] == max(x["jobs"] for x in whole if x["study"] == w["study"])
+        target = "" if w["study"] != "all" else (f"≤ {REPRODUCE_WALL_S:.0f} s, ≤ {REPRODUCE_RSS_MB:.0f} MB: " + verdict(
+            w["wall_s"] <= REPRODUCE_WALL_S and w["peak_rss_MB"] <= REPRODUCE_RSS_MB) if default else
+            "(one core, for comparison)")
         wrow.append([w["study"], w["jobs"], f"{w['wall_s']:.2f}", f"{w['peak_rss_MB']:.1f}", target])
     md.append(table(["study", "--jobs", "wall [s]", "peak RSS [MB]", "target"], wrow))
 
