@@ -79,18 +79,12 @@ class AdaptiveDahl {
   }
 
   Status step(const Sample& s, double period, double& friction_estimate) noexcept {
-    Status st = Status::kOk;
-    if (!initialised_) {
-      Vector<kStates> x0;
-      Matrix<kStates, kStates> p0;
-      initial_estimate<Body, kStates>(body_, s.angle, p_.filter.measurement_variance, p_.initial_velocity_variance,
-                                      p_.initial_friction_variance, x0, p0);
-      x0(kCoulomb) = p_.initial_coulomb;
-      filter_.reset(x0, p0, s.angle);
-      initialised_ = true;
-    } else {
-      st = filter_.step(s.applied_torque, s.angle, period);
-    }
+    const Status st = filter_.start_or_step(
+        s.applied_torque, s.angle, period, [&](Vector<kStates>& x0, Matrix<kStates, kStates>& p0) {
+          initial_estimate<Body, kStates>(body_, s.angle, p_.filter.measurement_variance, p_.initial_velocity_variance,
+                                          p_.initial_friction_variance, x0, p0);
+          x0(kCoulomb) = p_.initial_coulomb;
+        });
     friction_estimate = filter_.x()(kFriction);
     return st;
   }
@@ -115,7 +109,6 @@ class AdaptiveDahl {
   Body body_;
   AdaptiveDahlParams p_;
   SwitchedLinearFilter<kStates, 3, ModeOf> filter_;
-  bool initialised_ = false;
 };
 
 }  // namespace frictionlab::estimate

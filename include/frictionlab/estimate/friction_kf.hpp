@@ -79,17 +79,11 @@ class FrictionKf {
 
   // Friction estimate T̂_f after the measurement of this period.
   Status step(const Sample& s, double period, double& friction_estimate) noexcept {
-    Status st = Status::kOk;
-    if (!initialised_) {
-      Vector<kStates> x0;
-      Matrix<kStates, kStates> p0;
-      initial_estimate<Body, kStates>(body_, s.angle, p_.filter.measurement_variance, p_.initial_velocity_variance,
-                                      p_.initial_friction_variance, x0, p0);
-      filter_.reset(x0, p0, s.angle);
-      initialised_ = true;
-    } else {
-      st = filter_.step(s.applied_torque, s.angle, period);
-    }
+    const Status st = filter_.start_or_step(
+        s.applied_torque, s.angle, period, [&](Vector<kStates>& x0, Matrix<kStates, kStates>& p0) {
+          initial_estimate<Body, kStates>(body_, s.angle, p_.filter.measurement_variance, p_.initial_velocity_variance,
+                                          p_.initial_friction_variance, x0, p0);
+        });
     friction_estimate = filter_.x()(kFriction);
     return st;
   }
@@ -112,7 +106,6 @@ class FrictionKf {
   Body body_;
   FrictionKfParams p_;
   SwitchedLinearFilter<kStates, 1, ModeOf> filter_;
-  bool initialised_ = false;
 };
 
 }  // namespace frictionlab::estimate

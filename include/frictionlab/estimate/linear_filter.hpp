@@ -79,6 +79,19 @@ class SwitchedLinearFilter {
     x_ = x0;
     p_ = p0;
     previous_y_ = y0;
+    started_ = true;
+  }
+
+  // One period of an estimator: the first measurement starts the filter at the x0, P0 that
+  // start(x0, p0) fills in (called only then); every later one is step(u, y, period).
+  template <class Start>
+  Status start_or_step(double u, double y, double period, Start start) noexcept {
+    if (started_) return step(u, y, period);
+    Vector<N> x0;
+    Matrix<N, N> p0;
+    start(x0, p0);
+    reset(x0, p0, y);
+    return Status::kOk;
   }
 
   // Propagates over the period just ended with input u held, then takes the measurement y.
@@ -130,6 +143,7 @@ class SwitchedLinearFilter {
   Matrix<N, N> p_ = Matrix<N, N>::Identity();
   double previous_y_ = 0.0;
   double discretised_period_ = 0.0;
+  bool started_ = false;  // reset() has given the filter its initial estimate
   std::array<Discretisation<N, 1>, Modes> discrete_{};
 };
 
