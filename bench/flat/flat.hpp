@@ -7,6 +7,7 @@
 // The bench binary runs every `check` before timing anything: each baseline must reproduce
 // frictionlab's trajectory within the tolerance of compare_trace().
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -38,5 +39,35 @@ FlatBaseline flat_feeddrive_smc();   // feeddrive/smc (seed 000, SMC without com
 // allows for a compiler contracting the straight-line code differently, nothing more.
 bool compare_trace(const scenario::Outcome& o, const std::string& column, const std::vector<double>& flat,
                    const std::string& metric, double flat_metric, std::string& report);
+
+// The glue every baseline shares: the case as the study runs it, the flat case built from the
+// loaded scenario's parameters (so both sides run the same numbers), and run_flat wrapped for the
+// timing (`run`, returning metric(trace)) and for the check (compare against frictionlab's run).
+//   from_parameters(const nlohmann::json&) -> C     run_flat(const C&, Trace&)
+//   seconds(const C&) -> simulated s                 metric(const Trace&) -> double
+//   compare(const scenario::Outcome&, const Trace&, std::string& report) -> bool
+template <class Trace, class FromParameters, class RunFlat, class Seconds, class Metric, class Compare>
+FlatBaseline make_flat_baseline(const std::string& study, const std::string& case_id, FromParameters from_parameters,
+                                RunFlat run_flat, Seconds seconds, Metric metric, Compare compare) {
+  const study::Case spec = find_case(study, case_id);
+  const scenario::Scenario s = scenario::load(spec.scenario, spec.overrides);
+  const auto c = from_parameters(s.parameters);
+  FlatBaseline b;
+  b.study = study;
+  b.case_id = spec.id;
+  b.simulated_seconds = seconds(c);
+  b.run = [c, run_flat, metric, tr = std::make_shared<Trace>()] {
+    run_flat(c, *tr);
+    return metric(*tr);
+  };
+  b.check = [s, c, run_flat, compare, keep = spec.keep_trace](std::string& report) {
+    Trace tr;
+    run_flat(c, tr);
+    scenario::RunOptions ro;
+    ro.keep_trace = keep;
+    return compare(s.run(ro), tr, report);
+  };
+  return b;
+}
 
 }  // namespace frictionlab::bench

@@ -170,25 +170,12 @@ void run_flat(const Case& c, Trace& tr) {
 }  // namespace
 
 FlatBaseline flat_ekbf_rig_pid() {
-  const study::Case spec = find_case("ekbf-rig", "unloaded_0.3Hz_pid_trial1");
-  const scenario::Scenario s = scenario::load(spec.scenario, spec.overrides);
-  const Case c = from_parameters(s.parameters);
-  FlatBaseline b;
-  b.study = "ekbf-rig";
-  b.case_id = spec.id;
-  b.simulated_seconds = c.duration;
-  b.run = [c, tr = std::make_shared<Trace>()] {
-    run_flat(c, *tr);
-    return tr->rms_error;
-  };
-  b.check = [s, c, keep = spec.keep_trace](std::string& report) {
-    Trace tr;
-    run_flat(c, tr);
-    scenario::RunOptions ro;
-    ro.keep_trace = keep;
-    return compare_trace(s.run(ro), "theta", tr.theta, "rms_error_rad", tr.rms_error, report);
-  };
-  return b;
+  return make_flat_baseline<Trace>(
+      "ekbf-rig", "unloaded_0.3Hz_pid_trial1", from_parameters, run_flat, [](const Case& c) { return c.duration; },
+      [](const Trace& tr) { return tr.rms_error; },
+      [](const scenario::Outcome& o, const Trace& tr, std::string& report) {
+        return compare_trace(o, "theta", tr.theta, "rms_error_rad", tr.rms_error, report);
+      });
 }
 
 }  // namespace frictionlab::bench

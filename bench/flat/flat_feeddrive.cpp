@@ -423,23 +423,7 @@ void run_flat(const Case& c, Trace& tr) {
 }  // namespace
 
 FlatBaseline flat_feeddrive_smc() {
-  const study::Case spec = find_case("feeddrive", "smc");
-  const scenario::Scenario s = scenario::load(spec.scenario, spec.overrides);
-  const Case c = from_parameters(s.parameters);
-  FlatBaseline b;
-  b.study = "feeddrive";
-  b.case_id = spec.id;
-  b.simulated_seconds = c.duration;
-  b.run = [c, tr = std::make_shared<Trace>()] {
-    run_flat(c, *tr);
-    return tr->ec_mean;
-  };
-  b.check = [s, c, keep = spec.keep_trace](std::string& report) {
-    Trace tr;
-    run_flat(c, tr);
-    scenario::RunOptions ro;
-    ro.keep_trace = keep;
-    const scenario::Outcome o = s.run(ro);
+  const auto compare = [](const scenario::Outcome& o, const Trace& tr, std::string& report) {
     // Positions, forces and the estimate, each with one of the headline metrics.
     const std::pair<const char*, const std::vector<double>*> columns[] = {
         {"q_x", &tr.q_x}, {"q_y", &tr.q_y}, {"f_x", &tr.f_x}, {"f_y", &tr.f_y}, {"e_nm", &tr.e_nm}, {"status", &tr.status}};
@@ -481,7 +465,9 @@ FlatBaseline flat_feeddrive_smc() {
     report += fmt::format("; {} of {} further metrics agree within 1e-9", agreeing, std::size(others));
     return all;
   };
-  return b;
+  return make_flat_baseline<Trace>(
+      "feeddrive", "smc", from_parameters, run_flat, [](const Case& c) { return c.duration; },
+      [](const Trace& tr) { return tr.ec_mean; }, compare);
 }
 
 }  // namespace frictionlab::bench

@@ -250,26 +250,15 @@ void run_flat(const Case& c, Sweep& sw) {
 }  // namespace
 
 FlatBaseline flat_feeddrive_ident_paper_encoder() {
-  const study::Case spec = find_case("feeddrive-ident", "paper_encoder");
-  const scenario::Scenario s = scenario::load(spec.scenario, spec.overrides);
-  const Case c = from_parameters(s.parameters);
-  FlatBaseline b;
-  b.study = "feeddrive-ident";
-  b.case_id = spec.id;
-  b.simulated_seconds =
-      (c.settle + c.average) * static_cast<double>(c.speeds.size()) * (c.both_directions ? 2.0 : 1.0);
-  b.run = [c, sw = std::make_shared<Sweep>()] {
-    run_flat(c, *sw);
-    return sw->beta1;
-  };
-  b.check = [s, c, keep = spec.keep_trace](std::string& report) {
-    Sweep sw;
-    run_flat(c, sw);
-    scenario::RunOptions ro;
-    ro.keep_trace = keep;
-    return compare_trace(s.run(ro), "friction", sw.friction, "beta1_N", sw.beta1, report);
-  };
-  return b;
+  return make_flat_baseline<Sweep>(
+      "feeddrive-ident", "paper_encoder", from_parameters, run_flat,
+      [](const Case& c) {  // runs x (settle + average)
+        return (c.settle + c.average) * static_cast<double>(c.speeds.size()) * (c.both_directions ? 2.0 : 1.0);
+      },
+      [](const Sweep& sw) { return sw.beta1; },
+      [](const scenario::Outcome& o, const Sweep& sw, std::string& report) {
+        return compare_trace(o, "friction", sw.friction, "beta1_N", sw.beta1, report);
+      });
 }
 
 }  // namespace frictionlab::bench
