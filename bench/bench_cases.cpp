@@ -11,20 +11,6 @@
 #include "harness.hpp"
 
 namespace frictionlab::bench {
-namespace {
-
-double simulated_seconds(const nlohmann::json& p) {
-  if (p.contains("experiment") && p["experiment"].contains("speeds")) {  // a constant-velocity sweep
-    const auto& e = p["experiment"];
-    const double runs = static_cast<double>(e["speeds"].size()) * (e["both_directions"].get<bool>() ? 2.0 : 1.0);
-    return runs * (e["settle_time"].get<double>() + e["average_time"].get<double>());
-  }
-  if (p.contains("loop") && p["loop"].contains("duration")) return p["loop"]["duration"].get<double>();
-  return 0.0;
-}
-
-}  // namespace
-
 void register_cases() {
   static std::vector<std::unique_ptr<scenario::Scenario>> loaded;  // alive while benchmarks run
   for (const auto& st : study::studies()) {

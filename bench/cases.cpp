@@ -14,4 +14,14 @@ study::Case find_case(const std::string& study_name, const std::string& id) {
   throw InvalidParameter(fmt::format("study '{}' has no case '{}'", study_name, id));
 }
 
+double simulated_seconds(const nlohmann::json& p) {
+  if (p.contains("experiment") && p["experiment"].contains("speeds")) {  // a constant-velocity sweep
+    const auto& e = p["experiment"];
+    const double runs = static_cast<double>(e["speeds"].size()) * (e["both_directions"].get<bool>() ? 2.0 : 1.0);
+    return runs * (e["settle_time"].get<double>() + e["average_time"].get<double>());
+  }
+  if (p.contains("loop") && p["loop"].contains("duration")) return p["loop"]["duration"].get<double>();
+  return 0.0;
+}
+
 }  // namespace frictionlab::bench

@@ -9,4 +9,8 @@ namespace frictionlab::bench {
 // The case `id` of study `study`; throws InvalidParameter naming what is missing.
 study::Case find_case(const std::string& study, const std::string& id);
 
+// Plant time a case simulates [s]: loop.duration, or for a constant-velocity sweep
+// runs x (settle_time + average_time).
+double simulated_seconds(const nlohmann::json& parameters);
+
 }  // namespace frictionlab::bench

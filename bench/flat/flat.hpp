@@ -44,18 +44,18 @@ bool compare_trace(const scenario::Outcome& o, const std::string& column, const 
 // loaded scenario's parameters (so both sides run the same numbers), and run_flat wrapped for the
 // timing (`run`, returning metric(trace)) and for the check (compare against frictionlab's run).
 //   from_parameters(const nlohmann::json&) -> C     run_flat(const C&, Trace&)
-//   seconds(const C&) -> simulated s                 metric(const Trace&) -> double
+//   metric(const Trace&) -> double
 //   compare(const scenario::Outcome&, const Trace&, std::string& report) -> bool
-template <class Trace, class FromParameters, class RunFlat, class Seconds, class Metric, class Compare>
+template <class Trace, class FromParameters, class RunFlat, class Metric, class Compare>
 FlatBaseline make_flat_baseline(const std::string& study, const std::string& case_id, FromParameters from_parameters,
-                                RunFlat run_flat, Seconds seconds, Metric metric, Compare compare) {
+                                RunFlat run_flat, Metric metric, Compare compare) {
   const study::Case spec = find_case(study, case_id);
   const scenario::Scenario s = scenario::load(spec.scenario, spec.overrides);
   const auto c = from_parameters(s.parameters);
   FlatBaseline b;
   b.study = study;
   b.case_id = spec.id;
-  b.simulated_seconds = seconds(c);
+  b.simulated_seconds = simulated_seconds(s.parameters);  // as BM_case counts it
   b.run = [c, run_flat, metric, tr = std::make_shared<Trace>()] {
     run_flat(c, *tr);
     return metric(*tr);

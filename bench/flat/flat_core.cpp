@@ -162,7 +162,7 @@ void run_flat(const Case& c, Trace& tr) {
 
 FlatBaseline flat_core_lugre_pid() {
   return make_flat_baseline<Trace>(
-      "core-lugre-ff", "pid", from_parameters, run_flat, [](const Case& c) { return c.duration; },
+      "core-lugre-ff", "pid", from_parameters, run_flat,
       [](const Trace& tr) { return tr.rms_error; },
       [](const scenario::Outcome& o, const Trace& tr, std::string& report) {
         return compare_trace(o, "theta", tr.theta, "rms_error_m", tr.rms_error, report);

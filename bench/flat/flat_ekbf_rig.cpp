@@ -171,7 +171,7 @@ void run_flat(const Case& c, Trace& tr) {
 
 FlatBaseline flat_ekbf_rig_pid() {
   return make_flat_baseline<Trace>(
-      "ekbf-rig", "unloaded_0.3Hz_pid_trial1", from_parameters, run_flat, [](const Case& c) { return c.duration; },
+      "ekbf-rig", "unloaded_0.3Hz_pid_trial1", from_parameters, run_flat,
       [](const Trace& tr) { return tr.rms_error; },
       [](const scenario::Outcome& o, const Trace& tr, std::string& report) {
         return compare_trace(o, "theta", tr.theta, "rms_error_rad", tr.rms_error, report);

@@ -192,7 +192,7 @@ void run_flat(const Case& c, Trace& tr) {
 
 FlatBaseline flat_ekbf_sim_pid() {
   return make_flat_baseline<Trace>(
-      "ekbf-sim", "A4.36mrad_pid", from_parameters, run_flat, [](const Case& c) { return c.duration; },
+      "ekbf-sim", "A4.36mrad_pid", from_parameters, run_flat,
       [](const Trace& tr) { return tr.rms_error; },
       [](const scenario::Outcome& o, const Trace& tr, std::string& report) {
         return compare_trace(o, "theta", tr.x2, "rms_error_rad", tr.rms_error, report);

@@ -466,7 +466,7 @@ FlatBaseline flat_feeddrive_smc() {
     return all;
   };
   return make_flat_baseline<Trace>(
-      "feeddrive", "smc", from_parameters, run_flat, [](const Case& c) { return c.duration; },
+      "feeddrive", "smc", from_parameters, run_flat,
       [](const Trace& tr) { return tr.ec_mean; }, compare);
 }
 

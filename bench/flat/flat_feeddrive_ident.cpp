@@ -251,11 +251,7 @@ void run_flat(const Case& c, Sweep& sw) {
 
 FlatBaseline flat_feeddrive_ident_paper_encoder() {
   return make_flat_baseline<Sweep>(
-      "feeddrive-ident", "paper_encoder", from_parameters, run_flat,
-      [](const Case& c) {  // runs x (settle + average)
-        return (c.settle + c.average) * static_cast<double>(c.speeds.size()) * (c.both_directions ? 2.0 : 1.0);
-      },
-      [](const Sweep& sw) { return sw.beta1; },
+      "feeddrive-ident", "paper_encoder", from_parameters, run_flat, [](const Sweep& sw) { return sw.beta1; },
       [](const scenario::Outcome& o, const Sweep& sw, std::string& report) {
         return compare_trace(o, "friction", sw.friction, "beta1_N", sw.beta1, report);
       });
