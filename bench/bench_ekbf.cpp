@@ -41,15 +41,19 @@ std::array<estimate::Sample, 1024> sine_samples() {
 estimate::RigidBody rigid_body() { return {0.01, 0.001}; }
 estimate::TwoBody two_body() { return {0.01, 0.02, 0.001, 0.002, 50.0}; }
 
-// Any estimator or compensator with step(const Sample&, period, double& estimate).
+// Any estimator or compensator with step(const Sample&, period, double& estimate), with the
+// steady period or (jitter = true) a different period every call, anywhere in the band the
+// discrete filters serve without a new matrix exponential (linear_filter.hpp, period rule).
 template <class Make>
-void BM_estimator(benchmark::State& state, Make make) {
+void BM_estimator(benchmark::State& state, Make make, bool jitter = false) {
   auto est = make();
   const auto samples = sine_samples();
+  InputCycle periods = jittered_periods(kPeriod, estimate::kPeriodJitterBound);
   std::size_t i = 0;
   double f = 0.0;
   run_component(state, [&] {
-    benchmark::DoNotOptimize(est.step(samples[i++ & 1023], kPeriod, f));
+    const double period = jitter ? periods.next() : kPeriod;
+    benchmark::DoNotOptimize(est.step(samples[i++ & 1023], period, f));
     benchmark::DoNotOptimize(f);
   });
 }
@@ -63,6 +67,12 @@ void register_kf(const std::string& body_name, const Body& body) {
     benchmark::RegisterBenchmark(
         ("BM_component/kalman_gm" + std::to_string(Order) + "/" + body_name + "/" + std::string(enum_name(f))).c_str(),
         [body, p](benchmark::State& st) { BM_estimator(st, [&] { return estimate::FrictionKf<Body, Order>(body, p); }); });
+    benchmark::RegisterBenchmark(("BM_component/kalman_gm" + std::to_string(Order) + "/" + body_name + "/" +
+                                  std::string(enum_name(f)) + "/jitter")
+                                     .c_str(),
+                                 [body, p](benchmark::State& st) {
+                                   BM_estimator(st, [&] { return estimate::FrictionKf<Body, Order>(body, p); }, true);
+                                 });
   }
 }
 
@@ -71,10 +81,14 @@ void register_adaptive_dahl(const std::string& body_name, const Body& body) {
   for (auto f : {estimate::FilterForm::kDiscrete, estimate::FilterForm::kContinuous}) {
     estimate::AdaptiveDahlParams p;
     p.filter.form = f;  // the estimator's own defaults otherwise
-    benchmark::RegisterBenchmark(("BM_component/adaptive_dahl/" + body_name + "/" + std::string(enum_name(f))).c_str(),
-                                 [body, p](benchmark::State& st) {
-                                   BM_estimator(st, [&] { return estimate::AdaptiveDahl<Body>(body, p); });
-                                 });
+    const std::string name = "BM_component/adaptive_dahl/" + body_name + "/" + std::string(enum_name(f));
+    benchmark::RegisterBenchmark(name.c_str(), [body, p](benchmark::State& st) {
+      BM_estimator(st, [&] { return estimate::AdaptiveDahl<Body>(body, p); });
+    });
+    // The period rule's worst case: every call a different period inside the jitter band.
+    benchmark::RegisterBenchmark((name + "/jitter").c_str(), [body, p](benchmark::State& st) {
+      BM_estimator(st, [&] { return estimate::AdaptiveDahl<Body>(body, p); }, true);
+    });
   }
 }
 
@@ -105,12 +119,15 @@ void register_ekbf_components() {
   register_kf<estimate::TwoBody, 3>("two_body", two_body());
   register_adaptive_dahl("rigid_body", rigid_body());
   register_adaptive_dahl("two_body", two_body());
-  benchmark::RegisterBenchmark("BM_component/adaptive_lugre", [](benchmark::State& st) {
-    estimate::AdaptiveLuGreParams p;
-    p.lugre = {0.128, 0.2, 0.01, 100.0, 1.0, 0.001};
-    p.inertia = 0.01;
-    BM_estimator(st, [&] { return estimate::AdaptiveLuGre(p); });
-  });
+  for (const bool jitter : {false, true}) {
+    benchmark::RegisterBenchmark(jitter ? "BM_component/adaptive_lugre/jitter" : "BM_component/adaptive_lugre",
+                                 [jitter](benchmark::State& st) {
+                                   estimate::AdaptiveLuGreParams p;
+                                   p.lugre = {0.128, 0.2, 0.01, 100.0, 1.0, 0.001};
+                                   p.inertia = 0.01;
+                                   BM_estimator(st, [&] { return estimate::AdaptiveLuGre(p); }, jitter);
+                                 });
+  }
 }
 
 }  // namespace frictionlab::bench

@@ -40,12 +40,16 @@ std::array<AxisSample, 1024> circle_samples(const path::PathParams& path) {
   return s;
 }
 
-void BM_disturbance_observer(benchmark::State& state) {
+// jitter: a different period each call, ±1e-3 relative (the observer's closed-form
+// discretisation is redone for each).
+void BM_disturbance_observer(benchmark::State& state, bool jitter) {
   estimate::DisturbanceObserver obs{estimate::DisturbanceObserverParams{}};
   InputCycle v = sine_cycle(0.004 * std::numbers::pi / 10.0);
   InputCycle f = sine_cycle(30.0, 5);
+  InputCycle periods = jittered_periods(kPeriod, 1e-3);
   run_component(state, [&] {
-    benchmark::DoNotOptimize(obs.step(f.next(), v.next(), kPeriod));
+    const double period = jitter ? periods.next() : kPeriod;
+    benchmark::DoNotOptimize(obs.step(f.next(), v.next(), period));
     benchmark::DoNotOptimize(obs.disturbance());
   });
 }
@@ -109,7 +113,8 @@ void BM_feed_drive_stack(benchmark::State& state, bool adaptive, bool compensate
 }  // namespace
 
 void register_feed_drive_components() {
-  benchmark::RegisterBenchmark("BM_component/disturbance_observer", BM_disturbance_observer);
+  benchmark::RegisterBenchmark("BM_component/disturbance_observer", BM_disturbance_observer, false);
+  benchmark::RegisterBenchmark("BM_component/disturbance_observer/jitter", BM_disturbance_observer, true);
   benchmark::RegisterBenchmark("BM_component/static_compensator", BM_static_compensator);
   benchmark::RegisterBenchmark("BM_component/contour_estimate", BM_contour_estimate);
   benchmark::RegisterBenchmark("BM_component/smc", BM_smc, false);

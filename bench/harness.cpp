@@ -1,6 +1,7 @@
 #include "harness.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 
 namespace frictionlab::bench {
@@ -31,6 +32,17 @@ InputCycle sine_cycle(double amplitude, int cycles) {
   std::vector<double> v(1024);
   for (std::size_t k = 0; k < v.size(); ++k)
     v[k] = amplitude * std::sin(2.0 * std::numbers::pi * static_cast<double>(cycles) * static_cast<double>(k) / 1024.0);
+  return InputCycle(std::move(v));
+}
+
+InputCycle jittered_periods(double period, double relative) {
+  std::vector<double> v(1024);
+  std::uint64_t x = 0x9E3779B97F4A7C15ull;
+  for (double& t : v) {
+    x ^= x << 13, x ^= x >> 7, x ^= x << 17;  // xorshift64: a fixed sequence
+    const double u = static_cast<double>(x >> 11) * 0x1.0p-53;  // [0, 1)
+    t = period * (1.0 + relative * (2.0 * u - 1.0));
+  }
   return InputCycle(std::move(v));
 }
 

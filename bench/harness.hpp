@@ -72,4 +72,7 @@ class InputCycle {
 // 1024 samples of a * sin(2π k / 1024 * cycles) + small offsets: velocities through zero.
 InputCycle sine_cycle(double amplitude, int cycles = 3);
 
+// 1024 periods of a servo thread that jitters: period (1 + j), j uniform in ±relative.
+InputCycle jittered_periods(double period, double relative);
+
 }  // namespace frictionlab::bench

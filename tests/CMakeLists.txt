@@ -26,7 +26,7 @@ add_dependencies(test_cli frictionlab_cli)
 add_test(NAME install_consumer
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
                  "${CMAKE_CXX_FLAGS}")
-set_tests_properties(install_consumer PROPERTIES LABELS integration TIMEOUT 600)
+set_tests_properties(install_consumer PROPERTIES LABELS "integration;packaging" TIMEOUT 600)
 
 # Every public header of frictionlab::rt compiles on its own with only Eigen and the rt headers
 # on the include path: the headers are staged into a folder that holds nothing else, and one
@@ -61,11 +61,12 @@ list(APPEND rt_staged ${rt_stage}/include/frictionlab/version.hpp)
 file(CONFIGURE OUTPUT ${rt_stage}/check_rt_umbrella.cpp CONTENT "#include \"frictionlab/rt.hpp\"\n")
 list(APPEND rt_checks ${rt_stage}/check_rt_umbrella.cpp)
 add_custom_target(frictionlab_rt_headers_staged DEPENDS ${rt_staged})
-add_library(frictionlab_rt_headers_standalone OBJECT ${rt_checks})
+# Built by its test only (EXCLUDE_FROM_ALL): it compiles headers, it runs nothing.
+add_library(frictionlab_rt_headers_standalone OBJECT EXCLUDE_FROM_ALL ${rt_checks})
 add_dependencies(frictionlab_rt_headers_standalone frictionlab_rt_headers_staged)
 target_include_directories(frictionlab_rt_headers_standalone PRIVATE ${rt_stage}/include)
 target_link_libraries(frictionlab_rt_headers_standalone PRIVATE Eigen3::Eigen frictionlab_warnings)
 target_compile_features(frictionlab_rt_headers_standalone PRIVATE cxx_std_20)
 add_test(NAME rt_headers_standalone
          COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target frictionlab_rt_headers_standalone)
-set_tests_properties(rt_headers_standalone PROPERTIES LABELS integration)
+set_tests_properties(rt_headers_standalone PROPERTIES LABELS "integration;packaging")

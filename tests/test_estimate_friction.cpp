@@ -314,10 +314,12 @@ TEST(Estimators, NoAllocationPerPeriod) {
   AdaptiveDahl<RigidBody> admc(kRig, pac);
   AdaptiveLuGre alm(rig_alm());
   control::DahlCompensator dahl(control::DahlCompensatorParams{});
-  for (int k = 0; k < 3; ++k) {  // the first call initialises, the second discretises
+  // The first call initialises, the second discretises, the third takes the period rule's
+  // jitter correction (linear_filter.hpp), the fourth re-discretises for a new period.
+  for (int k = 0; k < 4; ++k) {
     Eigen::internal::set_is_malloc_allowed(false);
     test::AllocationGuard g;
-    const double T = k == 2 ? 2e-3 : 1e-3;  // a new period re-discretises on the loop path
+    const double T = k < 2 ? 1e-3 : k == 2 ? 1e-3 * (1.0 + 0.5 * kPeriodJitterBound) : 2e-3;
     EXPECT_TRUE(ok(k1.step(s, T, e)));
     EXPECT_TRUE(ok(k3.step(s, T, e)));
     EXPECT_TRUE(ok(k2c.step(s, T, e)));

@@ -3,7 +3,11 @@
 // and the discrete form converging to Kalman-Bucy as the period shrinks.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <string>
 
 #include <Eigen/Dense>
 
@@ -139,4 +143,135 @@ TEST(KalmanGain, ScalarKalmanBucySteadyStateMatchesCare) {
                                          10, x, p)),
               Status::kOk);
   EXPECT_NEAR(p(0, 0), p_ref, 1e-10);
+}
+
+// The period rule of linear_filter.hpp: a period within kPeriodBand of the nominal one is served
+// by the second-order expansion. Its error against the exact discretisation at that period must
+// stay under the Lagrange remainder δ³/6 · max ‖d³/dT³‖ over [T0, T0 + δ], with z = ‖A‖ |δ|
+// (1-norms) and Φ(ξ) = e^{A(ξ−T0)} Φ0:
+//   Φ:  ‖A³ Φ(ξ)‖ <= ‖A‖³ e^z ‖Φ0‖          Γ:  ‖A² Φ(ξ) B‖ <= ‖A‖² e^z ‖Φ0 B‖
+//   Qd: ‖A² Q + 2 A Q Aᵀ + Q Aᵀ²‖ <= 4 ‖A‖² e^{2z} ‖Φ0 Qc Φ0ᵀ‖,   Q = Φ(ξ) Qc Φ(ξ)ᵀ
+// relative to the exact value; outside the band the filter discretises exactly again.
+namespace {
+
+// The seed 001 gear train of the studies (tests/test_estimate_friction.cpp): its mesh gives the
+// largest ‖A‖ T of the estimators' models (k/Jm T ≈ 15 at 1 kHz).
+const TwoBody kStiffGear{0.016, 0.182, 1.7, 0.6155, 246.2};
+
+template <int N>
+double norm1(const Matrix<N, N>& m) {
+  return m.cwiseAbs().colwise().sum().maxCoeff();
+}
+
+template <int N>
+void expect_expansion_within_bound(const SwitchedLinearModel<N, 1>& m, double t0, ProcessNoise noise) {
+  const auto nominal = NominalDiscretisation<N>::make(m.a[0], m.b, m.qc, t0, noise);
+  const double a1 = norm1<N>(m.a[0]);
+  std::uint64_t x = 12345;
+  double worst_ratio = 0.0, worst_phi = 0.0;
+  for (int i = 0; i < 200; ++i) {
+    x = x * 6364136223846793005ull + 1442695040888963407ull;
+    const double u = static_cast<double>(x >> 11) * 0x1.0p-53;
+    const double delta = kPeriodBand * t0 * (2.0 * u - 1.0);
+    auto exact = discretise<N, 1>(m.a[0], m.b, m.qc, t0 + delta);
+    if (noise == ProcessNoise::kPerStep) exact.qd = m.qc;
+    const auto near = nominal.at(delta);
+    const double ad = std::fabs(delta), z = a1 * ad, cubic = ad * ad * ad / 6.0;
+    const double phi_err = norm1<N>(near.phi - exact.phi) / norm1<N>(exact.phi);
+    const double gamma_err = (near.gamma - exact.gamma).cwiseAbs().sum() / exact.gamma.cwiseAbs().sum();
+    const double qd_err = norm1<N>(near.qd - exact.qd) / std::max(norm1<N>(exact.qd), 1e-300);
+    // The remainders, plus the rounding of the two computations compared (seen: up to 2e-14
+    // relative for Φ and Γ, 3e-12 for Van Loan's Qd, a product of two exponentials). A
+    // first-order expansion would miss by z²/2, 3e-4 on the gear train: far above both.
+    const double bound = cubic * a1 * a1 * a1 * std::exp(z) * norm1<N>(nominal.nominal.phi) / norm1<N>(exact.phi) + 1e-13;
+    const double gamma_bound = cubic * a1 * a1 * std::exp(z) * nominal.gamma1.cwiseAbs().sum() /
+                                   exact.gamma.cwiseAbs().sum() + 1e-13;
+    const double qd_bound =
+        4.0 * cubic * a1 * a1 * std::exp(2.0 * z) * norm1<N>(nominal.q1) / std::max(norm1<N>(exact.qd), 1e-300) + 1e-11;
+    EXPECT_LE(phi_err, bound) << "δ = " << delta;
+    EXPECT_LE(gamma_err, gamma_bound) << "δ = " << delta;
+    EXPECT_LE(qd_err, qd_bound) << "δ = " << delta;
+    worst_ratio = std::max({worst_ratio, phi_err / bound, gamma_err / gamma_bound, qd_err / qd_bound});
+    worst_phi = std::max(worst_phi, phi_err);
+  }
+  ::testing::Test::RecordProperty("worst_error_over_bound", std::to_string(worst_ratio));
+  std::printf("N = %d, T0 = %g: ‖A‖₁ T0 = %.3g, worst relative Φ error %.2e, worst error / bound %.3f\n", N, t0,
+              a1 * t0, worst_phi, worst_ratio);
+}
+
+}  // namespace
+
+TEST(PeriodRule, ExpansionInsideTheJitterBandIsWithinItsThirdOrderBound) {
+  FrictionKfParams p;
+  p.qc_friction = 300.0;
+  p.qc_motion = 1e-3;
+  for (double t0 : {1e-4, 1e-3}) {
+    p.order = 1;
+    expect_expansion_within_bound<3>(friction_kf_model<RigidBody, 1>(RigidBody{0.01, 0.001}, p), t0,
+                                     ProcessNoise::kDensity);
+    p.order = 3;
+    expect_expansion_within_bound<7>(friction_kf_model<TwoBody, 3>(kStiffGear, p), t0, ProcessNoise::kDensity);
+    expect_expansion_within_bound<7>(friction_kf_model<TwoBody, 3>(kStiffGear, p), t0, ProcessNoise::kPerStep);
+  }
+}
+
+TEST(PeriodRule, JitterInsideTheBandReusesTheDiscretisationAndTracksTheExactFilter) {
+  FrictionKfParams p;
+  p.order = 2;
+  const auto model = friction_kf_model<TwoBody, 2>(kStiffGear, p);
+  struct One {
+    int operator()(const Vector<6>&) const noexcept { return 0; }
+  };
+  SwitchedLinearFilter<6, 1, One> filter(model, p.filter, One{});
+  Vector<6> x = Vector<6>::Zero();  // the reference: exact discretisation at every period
+  Matrix<6, 6> pr = Matrix<6, 6>::Identity();
+  filter.reset(x, pr, 0.0);
+  const double t0 = 1e-3, r = p.filter.measurement_variance;
+  std::uint64_t s = 99;
+  for (int k = 0; k < 5000; ++k) {
+    s = s * 6364136223846793005ull + 1442695040888963407ull;
+    const double u01 = static_cast<double>(s >> 11) * 0x1.0p-53;
+    // ±kPeriodJitterBound around 1 ms, the first period at the band's edge
+    const double tc = 1e-3 / (1.0 + kPeriodJitterBound);
+    const double period = k == 0 ? t0 : tc * (1.0 + kPeriodJitterBound * (2.0 * u01 - 1.0));
+    const double u = 0.2 * std::sin(7.0 * k * t0), y = 0.01 * std::sin(3.0 * k * t0);
+    ASSERT_EQ(filter.step(u, y, period), Status::kOk);
+    const auto d = discretise<6, 1>(model.a[0], model.b, model.qc, period);
+    ASSERT_EQ((predict<6, 1>(d, Vector<1>(u), x, pr)), Status::kOk);
+    ASSERT_EQ((update_joseph<6, 1>(model.h, Matrix<1, 1>(r), Vector<1>(y), x, pr)), Status::kOk);
+  }
+  EXPECT_EQ(filter.discretisations(), 1) << "a period inside the band re-discretised";
+  EXPECT_EQ(filter.nominal_period(), t0);
+  const double scale = x.cwiseAbs().maxCoeff();
+  EXPECT_LT((filter.x() - x).cwiseAbs().maxCoeff(), 1e-9 * scale) << filter.x().transpose() << "\n" << x.transpose();
+  EXPECT_LT((filter.p() - pr).cwiseAbs().maxCoeff(), 1e-9 * pr.cwiseAbs().maxCoeff());
+
+  // Outside the band: one exact discretisation at the new period, which becomes the nominal one.
+  ASSERT_EQ(filter.step(0.0, 0.0, 2.0 * t0), Status::kOk);
+  EXPECT_EQ(filter.discretisations(), 2);
+  EXPECT_EQ(filter.nominal_period(), 2.0 * t0);
+  ASSERT_EQ(filter.step(0.0, 0.0, 2.0 * t0 * (1.0 - 2.0 * kPeriodJitterBound)), Status::kOk);
+  EXPECT_EQ(filter.discretisations(), 2);
+}
+
+TEST(PeriodRule, SteadyPeriodUsesTheExactDiscretisationBitForBit) {
+  FrictionKfParams p;
+  p.order = 1;
+  const auto model = friction_kf_model<RigidBody, 1>(RigidBody{0.01, 0.001}, p);
+  struct One {
+    int operator()(const Vector<3>&) const noexcept { return 0; }
+  };
+  SwitchedLinearFilter<3, 1, One> filter(model, p.filter, One{});
+  Vector<3> x = Vector<3>::Zero();
+  Matrix<3, 3> pr = Matrix<3, 3>::Identity();
+  filter.reset(x, pr, 0.0);
+  const auto d = discretise<3, 1>(model.a[0], model.b, model.qc, 1e-3);
+  for (int k = 0; k < 100; ++k) {
+    const double u = std::cos(0.01 * k), y = 1e-3 * k;
+    ASSERT_EQ(filter.step(u, y, 1e-3), Status::kOk);
+    predict<3, 1>(d, Vector<1>(u), x, pr);
+    update_joseph<3, 1>(model.h, Matrix<1, 1>(p.filter.measurement_variance), Vector<1>(y), x, pr);
+  }
+  EXPECT_TRUE(filter.x() == x);
+  EXPECT_TRUE(filter.p() == pr);
 }

@@ -1,4 +1,5 @@
 #pragma once
+// Period: T is passed on to the PID and the compensator, whose headers state their rule.
 // The controller stack of seed 001 Fig. 1: a sine reference, a friction compensator or
 // estimator, and the PID of Eq. 9 with the estimate added at the input. It is the sampled
 // controller that sim::simulate runs, or that a servo loop calls once per period:

@@ -1,4 +1,5 @@
 #pragma once
+// Period: the exact Dahl advance over T is closed form; any T costs the same.
 // Dahl friction compensator after Walrath, seed 001 Sec. 2.2.2, Eq. 6:
 //
 //   τ dT̂_f/dt + T̂_f = sgn(ω) Tc

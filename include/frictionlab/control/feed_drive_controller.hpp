@@ -1,4 +1,6 @@
 #pragma once
+// Period: the stack passes T to its parts (smc_contouring.hpp, disturbance_observer.hpp); any T
+// costs the same.
 // The controller stack of seed 000 Sec. III for the biaxial feed drive, Eq. 5:
 //
 //   f_total = f_c + f_f + f_d

@@ -5,6 +5,7 @@
 //   e = θ_d − θ_measured
 //   U_total = Kp e + Ki ∫e dt + Kd ė_f + J_ff θ̈_d + T̂_f
 //
+// Period: T enters closed-form updates only; any T costs the same.
 // Sampled with period T (passed to every step): ∫e by the rectangle rule, ė_f the backward
 // difference of the measured error through an optional first-order filter of time constant
 // T_d (backward Euler: ė_f,k = (T_d ė_f,k−1 + e_k − e_k−1)/(T_d + T); T_d = 0 gives the plain

@@ -1,4 +1,5 @@
 #pragma once
+// Period: T enters the Euler adaptation of K_c only; any T costs the same.
 // Sliding-mode contouring control with a nonlinear sliding surface, seed 000 Eqs. 13-19.
 //
 //   S = (λ + Φ β) e_Lm + ė_Lm                                         Eq. 13, S = [S_t, S_n]

@@ -13,7 +13,8 @@
 // zero elsewhere (paper: rig 0.1 / 1e-4 with τ = 1/16 s; simulation 3e6 / 3e6 with τ = 1/20 s).
 // T_f, Tc [N m], τ [s], Qc [(N m)²/s]. The estimate added at the input is T̂_f.
 //
-// Lifecycle as FrictionKf (friction_kf.hpp).
+// Lifecycle and period rule as FrictionKf (friction_kf.hpp): the three modes' discretisations
+// are cached and corrected together for a jittering period.
 #include <array>
 #include <cmath>
 

@@ -14,7 +14,8 @@
 //
 // Sampled form: over each period T the inputs (f, v) are held and the linear 2-state system is
 // advanced exactly (zero-order hold): x⁺ = Φ x + Γ w, Φ = e^{AT}, Γ = A⁻¹(Φ − I)B, computed in
-// closed form for the 2×2 A and cached for the last period. Units: v̂ [m/s], d̂ [N], f [N], m [kg],
+// closed form for the 2×2 A and cached for the last period. Period: a new T redoes that closed form
+// (three transcendental calls, no matrix exponential), so a jittering T costs about 2× a steady one. Units: v̂ [m/s], d̂ [N], f [N], m [kg],
 // k_v [1/s], k_ed [1/s²] (scaled) or [N/(m s)] (unscaled).
 #include <array>
 #include <cmath>

@@ -14,6 +14,9 @@
 // same qc_friction (a documented choice). The model is linear, so the filter is a plain Kalman
 // filter. Units: T_f [N m], its k-th derivative [N m/s^k], qc_friction [(N m/s^(n−1))² / s].
 //
+// Period: the filter's rule (linear_filter.hpp): jitter within 1e-3 of T0 is served by a
+// second-order correction of the cached discretisation, no matrix exponential.
+//
 // Lifecycle: construct (validates, may throw InvalidParameter) → step each period (noexcept, no
 // allocation). The first step initialises the angles from the measurement, the body at rest.
 #include <array>

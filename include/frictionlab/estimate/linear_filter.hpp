@@ -4,15 +4,32 @@
 // mode). The system model (A per mode, B, Qc, H, R) is plain data handed in by the estimator;
 // the algorithms are those of kalman.hpp, in one of two forms:
 //
-//   discrete    continuous-discrete, exact ZOH over the period the loop passes in: Φ, Γ and Qd
-//               (Van Loan) are recomputed only when the period changes, for every mode, and the
-//               mode is frozen at the start of each period. With process_noise = per_step, Qc is
-//               read as a per-step covariance (Qd = Qc), the other reading of the paper.
+//   discrete    continuous-discrete, exact ZOH over the period the loop passes in (Φ, Γ and Qd
+//               by Van Loan, for every mode; the mode is frozen at the start of each period).
+//               With process_noise = per_step, Qc is read as a per-step covariance (Qd = Qc),
+//               the other reading of the paper.
 //   continuous  Kalman-Bucy: state and Riccati equation integrated by RK4 over the period, the
 //               mode re-evaluated at every stage; measurement density Rc = R · T.
 //
 // One measurement y = H x with per-sample variance R [y²]. noexcept and allocation-free.
+//
+// Period rule (discrete form). Real servo threads jitter, and a matrix exponential per call costs
+// ~50-100 steps. The exact discretisation is computed for a nominal period T0 (the first period
+// passed in) and kept while every period T stays in the band |T − T0| <= kPeriodBand · T0. The
+// band (2.5e-3) holds any two periods that jitter by up to kPeriodJitterBound = 1e-3 (1 µs at
+// 1 kHz) around one value, whichever of them came first. Inside it, with δ = T − T0, Φ, Γ and Qd
+// are the second-order
+// Taylor expansions about T0, from derivative matrices cached with the discretisation
+// (d/dT Φ = Φ A, d/dT Γ = Φ B, d/dT Qd = Φ Qc Φᵀ):
+//   Φ(T)  = Φ0 + δ Φ0 A + δ²/2 Φ0 A²
+//   Γ(T)  = Γ0 + δ Φ0 B + δ²/2 Φ0 A B
+//   Qd(T) = Qd0 + δ Q1 + δ²/2 (A Q1 + Q1 Aᵀ),   Q1 = Φ0 Qc Φ0ᵀ
+// whose error is third order, O((‖A‖ |δ|)³/6) relative (tests/test_estimate_kalman.cpp measures
+// it against `discretise` at T); a jittered step costs a few N×N additions more than a steady
+// one, and δ = 0 uses Φ0, Γ0, Qd0 themselves. A period outside the band becomes the new T0 (one
+// exact discretisation, then cheap again). The continuous form's cost does not depend on T.
 #include <array>
+#include <cmath>
 #include <string_view>
 #include <utility>
 
@@ -58,12 +75,53 @@ struct FilterSettings {
   }
 };
 
+inline constexpr double kPeriodJitterBound = 1e-3;  // relative jitter served without a matrix exponential
+inline constexpr double kPeriodBand = 2.5e-3;       // |T − T0| / T0 kept on the cached discretisation
+
 template <int N, int Modes>
 struct SwitchedLinearModel {
   std::array<Matrix<N, N>, Modes> a{};
   Matrix<N, 1> b = Matrix<N, 1>::Zero();
   Matrix<N, N> qc = Matrix<N, N>::Zero();
   Matrix<1, N> h = Matrix<1, N>::Zero();
+};
+
+// The period rule's expansion (header comment): the exact discretisation at T0 and the Taylor
+// coefficients that give it at T0 + δ.
+template <int N>
+struct NominalDiscretisation {
+  Discretisation<N, 1> nominal;
+  Matrix<N, N> phi1 = Matrix<N, N>::Zero(), phi2 = Matrix<N, N>::Zero();        // Φ0 A, Φ0 A²/2
+  Matrix<N, 1> gamma1 = Matrix<N, 1>::Zero(), gamma2 = Matrix<N, 1>::Zero();    // Φ0 B, Φ0 A B/2
+  Matrix<N, N> q1 = Matrix<N, N>::Zero(), q2 = Matrix<N, N>::Zero();  // Φ0 Qc Φ0ᵀ, (A Q1 + Q1 Aᵀ)/2
+  // (q1 = q2 = 0 for per-step noise: Qd = Qc at any T)
+
+  static NominalDiscretisation make(const Matrix<N, N>& a, const Matrix<N, 1>& b, const Matrix<N, N>& qc,
+                                    double period, ProcessNoise noise) noexcept {
+    NominalDiscretisation d;
+    d.nominal = discretise<N, 1>(a, b, qc, period);
+    d.phi1 = d.nominal.phi * a;
+    d.phi2 = 0.5 * d.phi1 * a;
+    d.gamma1 = d.nominal.phi * b;
+    d.gamma2 = 0.5 * d.phi1 * b;
+    if (noise == ProcessNoise::kPerStep) {
+      d.nominal.qd = qc;
+      d.q1.setZero();
+      d.q2.setZero();
+    } else {
+      d.q1 = d.nominal.phi * qc * d.nominal.phi.transpose();
+      d.q2 = 0.5 * (a * d.q1 + d.q1 * a.transpose());
+    }
+    return d;
+  }
+  // Φ, Γ, Qd at T0 + δ, second order in δ.
+  Discretisation<N, 1> at(double delta) const noexcept {
+    Discretisation<N, 1> j;
+    j.phi = nominal.phi + delta * (phi1 + delta * phi2);
+    j.gamma = nominal.gamma + delta * (gamma1 + delta * gamma2);
+    j.qd = nominal.qd + delta * (q1 + delta * q2);
+    return j;
+  }
 };
 
 // ModeOf: int operator()(const Vector<N>&) const noexcept, in [0, Modes).
@@ -104,8 +162,11 @@ class SwitchedLinearFilter {
     const Vector<1> uv(u), yv(y);
     Status st;
     if (settings_.form == FilterForm::kDiscrete) {
-      if (period != discretised_period_) rediscretise(period);
-      st = predict<N, 1>(discrete_[static_cast<std::size_t>(mode_of_(x_))], uv, x_, p_);
+      if (!(std::fabs(period - nominal_period_) <= kPeriodBand * nominal_period_)) rediscretise(period);
+      const double delta = period - nominal_period_;
+      const auto mode = static_cast<std::size_t>(mode_of_(x_));
+      st = delta == 0.0 ? predict<N, 1>(discrete_[mode].nominal, uv, x_, p_)
+                        : predict<N, 1>(discrete_[mode].at(delta), uv, x_, p_);
       if (ok(st)) st = update_joseph<N, 1>(model_.h, Matrix<1, 1>(settings_.measurement_variance), yv, x_, p_);
     } else {
       const Rates rates{this};
@@ -119,6 +180,10 @@ class SwitchedLinearFilter {
   const Vector<N>& x() const noexcept { return x_; }
   const Matrix<N, N>& p() const noexcept { return p_; }
   const Model& model() const noexcept { return model_; }
+  // The discrete form's nominal period T0 [s] (0 before the first step) and how many exact
+  // discretisations it has made: one per period that left the jitter band.
+  double nominal_period() const noexcept { return nominal_period_; }
+  long discretisations() const noexcept { return discretisations_; }
 
  private:
   struct Rates {
@@ -132,12 +197,11 @@ class SwitchedLinearFilter {
   };
 
   void rediscretise(double period) noexcept {
-    for (int m = 0; m < Modes; ++m) {
-      auto& d = discrete_[static_cast<std::size_t>(m)];
-      d = discretise<N, 1>(model_.a[static_cast<std::size_t>(m)], model_.b, model_.qc, period);
-      if (settings_.process_noise == ProcessNoise::kPerStep) d.qd = model_.qc;
-    }
-    discretised_period_ = period;
+    for (int m = 0; m < Modes; ++m)
+      discrete_[static_cast<std::size_t>(m)] = NominalDiscretisation<N>::make(
+          model_.a[static_cast<std::size_t>(m)], model_.b, model_.qc, period, settings_.process_noise);
+    nominal_period_ = period;
+    ++discretisations_;
   }
 
   Model model_;
@@ -146,9 +210,10 @@ class SwitchedLinearFilter {
   Vector<N> x_ = Vector<N>::Zero();
   Matrix<N, N> p_ = Matrix<N, N>::Identity();
   double previous_y_ = 0.0;
-  double discretised_period_ = 0.0;
+  double nominal_period_ = 0.0;
+  long discretisations_ = 0;
   bool started_ = false;  // reset() has given the filter its initial estimate
-  std::array<Discretisation<N, 1>, Modes> discrete_{};
+  std::array<NominalDiscretisation<N>, Modes> discrete_{};
 };
 
 }  // namespace frictionlab::estimate
