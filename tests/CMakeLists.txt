@@ -21,6 +21,8 @@ endforeach()
 # The command line, end to end: exit codes, outputs, nothing written on bad input.
 target_compile_definitions(test_cli PRIVATE FRICTIONLAB_CLI="$<TARGET_FILE:frictionlab_cli>")
 add_dependencies(test_cli frictionlab_cli)
+target_compile_definitions(test_cli_presliding PRIVATE FRICTIONLAB_CLI="$<TARGET_FILE:frictionlab_cli>")
+add_dependencies(test_cli_presliding frictionlab_cli)
 
 # An installed package that a separate project can find_package.
 add_test(NAME install_consumer

@@ -17,6 +17,8 @@ struct Command {
 Command add_run(CLI::App& app);         // run.cpp: one scenario
 Command add_reproduce(CLI::App& app);   // reproduce.cpp: the studies
 Command add_identify(CLI::App& app);    // identify.cpp: the Eq. 4 fit of a CSV log
+Command add_identify_presliding(CLI::App& identify);  // identify_presliding.cpp: its `presliding` subcommand
+Command add_design(CLI::App& app);      // design.cpp: design-experiment
 std::vector<Command> add_info(CLI::App& app);  // info.cpp: list, describe
 
 }  // namespace frictionlab::cli

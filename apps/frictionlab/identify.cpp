@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "commands.hpp"
+#include "frictionlab/core/error.hpp"
 #include "frictionlab/identify/csv_log.hpp"
 #include "frictionlab/identify/stribeck_fit.hpp"
 #include "frictionlab/io/files.hpp"
@@ -22,7 +23,9 @@ Command add_identify(CLI::App& app) {
   };
   auto a = std::make_shared<Args>();
   auto* ident = app.add_subcommand("identify", "fit the Eq. 4 friction model to a CSV log (velocity, force or current)");
-  ident->add_option("LOG", a->file, "CSV file with a header of column names")->required();
+  ident->add_option("LOG", a->file, "CSV file with a header of column names");
+  ident->require_subcommand(0, 1);
+  const Command presliding = add_identify_presliding(*ident);
   ident->add_option("--velocity", a->columns.velocity, "velocity column")->capture_default_str();
   ident->add_option("--force", a->columns.force, "friction force column (or use --current)");
   ident->add_option("--current", a->columns.current, "motor current column (with --force-constant)");
@@ -36,7 +39,10 @@ Command add_identify(CLI::App& app) {
                     "|beta2 - beta1| / sd needed to report gamma and v_o")
       ->capture_default_str();
   ident->add_option("--yaml", a->yaml, "where to write the scenario-ready YAML snippet")->capture_default_str();
-  return {ident, [a] {
+  return {ident, [a, presliding] {
+            if (*presliding.app) return presliding.run();
+            if (a->file.empty())
+              throw InvalidParameter("identify needs a LOG.csv (or: identify presliding LOG.csv --time t --position x --force f)");
             const auto pts = identify::read_csv_points(a->file, a->columns);
             const auto fit = identify::fit_friction(pts.velocity, pts.force, a->fit, a->file);
             std::cout << fmt::format("Eq. 4 fit of {} ({} rows)\n", a->file, pts.rows) << identify::summary_text(fit);

@@ -479,20 +479,31 @@ PreslidingFit analyse(const M& m, const PreslidingLog& log, const MeasurementNoi
     // of the profile reproduces the reported standard error.
     const double naive = scale * Hinv(j, j), honest = cov_p(j, j);
     const double kappa = honest > 0 && naive > 0 ? naive / honest : 1.0;
+    // The grid's first step (span^(1/half)) is far wider than the standard error of a
+    // well-determined parameter, so the profile is also evaluated at 1 and 2 standard errors
+    // (in ln θ) where those fall inside the first step: the interval is then read off points
+    // near its ends instead of from the estimate and a point where Δχ² is in the millions.
+    std::vector<double> offsets;
+    const double sd_log = e.std_error / e.value;
+    if (std::isfinite(sd_log) && sd_log > 0.0 && 2.0 * sd_log < step) offsets = {sd_log, 2.0 * sd_log};
+    for (int i = 1; i <= half; ++i) offsets.push_back(i * step);
     std::vector<ProfilePoint> left, right;
     for (int side : {-1, 1}) {
       std::vector<double> p = best;
-      for (int i = 1; i <= half; ++i) {
-        p[u] = best[u] + side * i * step;
+      for (double off : offsets) {
+        p[u] = best[u] + side * off;
         const double c = solve(m, log, wt.w, box, p, j, opt.max_iterations);
         (side < 0 ? left : right).push_back({std::exp(p[u]), std::max(0.0, (c - best_chi2) / scale * kappa)});
       }
     }
+    // Where Δχ² crosses the level between two points, interpolated linearly in sqrt(Δχ²) over
+    // ln θ (exact for a profile quadratic in ln θ).
     const auto bound = [&](const std::vector<ProfilePoint>& pts) {
       double prev_v = e.value, prev_d = 0.0;
       for (const auto& pt : pts) {
         if (pt.delta_chi2 > opt.confidence_chi2) {
-          const double f = (opt.confidence_chi2 - prev_d) / (pt.delta_chi2 - prev_d);
+          const double f = (std::sqrt(opt.confidence_chi2) - std::sqrt(prev_d)) /
+                           (std::sqrt(pt.delta_chi2) - std::sqrt(prev_d));
           return std::exp(std::log(prev_v) + f * (std::log(pt.value) - std::log(prev_v)));
         }
         prev_v = pt.value;

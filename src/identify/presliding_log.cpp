@@ -61,6 +61,13 @@ void check_log(const PreslidingLog& log, const LogRequirements& req) {
       log.source, log.position.front(), log.position.back(), log.where(0), log.where(n - 1)));
 }
 
+double counts_per_sample(const PreslidingLog& log, double resolution) {
+  if (!(resolution > 0.0) || log.size() < 2) return INFINITY;
+  double path = 0.0;
+  for (std::size_t k = 1; k < log.size(); ++k) path += std::fabs(log.position[k] - log.position[k - 1]);
+  return path / (static_cast<double>(log.size() - 1) * resolution);
+}
+
 PreslidingLog read_presliding_log(const std::filesystem::path& file, const PreslidingColumns& c) {
   const std::string f = file.string();
   const ForceColumn force = force_column(file, c.force, c.current, c.force_constant);

@@ -81,7 +81,8 @@ struct MeasurementNoise {
 struct PreslidingFitOptions {
   LogRequirements log;
   double profile_span = 30.0;     // profiles over [θ̂/span, θ̂·span]
-  int profile_points = 21;        // per profile (odd: the estimate is the middle point)
+  int profile_points = 21;        // grid points per profile (odd: the estimate is the middle point), plus 1 and
+                                  // 2 standard errors each side where they fall inside the first grid step
   double confidence_chi2 = 3.84;  // Δχ² of a 95 % interval for one parameter
   bool profiles = true;           // false: skip them (Monte Carlo runs of the design)
   bool multi_start = true;        // also start each dynamic parameter at 1/10 and 10 x its start

@@ -37,6 +37,12 @@ struct LogRequirements {
 // range.
 void check_log(const PreslidingLog& log, const LogRequirements& requirements);
 
+// The path the position travels per sample in encoder counts, Σ|x_k − x_{k−1}| / ((n − 1) q):
+// below ~30 the velocities from position differences carry the rounding error, which the
+// velocity-dependent terms can turn into a bias the linearised errors do not show
+// (docs/presliding.md). +inf without an encoder (q <= 0) or with fewer than two rows.
+double counts_per_sample(const PreslidingLog& log, double resolution);
+
 // CSV columns of a presliding log. The force is a force column, or a current column times
 // force_constant [N/A]; the scales convert the file's units to s, m and N (e.g. 1e-6 for µm).
 struct PreslidingColumns {
