@@ -28,8 +28,8 @@ std::vector<std::string> cat(std::vector<std::string> a, const std::vector<std::
 
 std::vector<Case> cases(const Options& o) {
   // --quick: four of the cases (noisy sensors, the uninformative experiment) with coarser
-  // profiles (11 points instead of 21); the experiments are the same.
-  const std::vector<std::string> base = o.quick ? std::vector<std::string>{"fit.profile_points=11"}
+  // profiles (a grid of 7 points instead of 21); the experiments are the same.
+  const std::vector<std::string> base = o.quick ? std::vector<std::string>{"fit.profile_points=7"}
                                                 : std::vector<std::string>{};
   const std::vector<std::string> ideal{"sensor.position_resolution=0", "sensor.force_noise=0"};
   const std::vector<std::string> encoder{"sensor.force_noise=0"};
@@ -68,11 +68,11 @@ std::vector<Case> cases(const Options& o) {
 std::string num(double x, int d = 4) { return std::isfinite(x) ? fmt::format("{:.{}g}", x, d) : "n/a"; }
 
 std::string estimate(const CaseResult& r, const Metric& value, const Metric& sd) {
-  return fmt::format("{} ± {}", num(r.metric(value), 5), num(r.metric(sd), 2));
+  return fmt::format("{} ± {}", num(r.metric(value), 7), num(r.metric(sd), 2));
 }
 
 std::string verdict(const CaseResult& r, const Metric& ok, const Metric& lower, const Metric& upper) {
-  const std::string interval = fmt::format("[{}, {}]", num(r.metric(lower), 5), num(r.metric(upper), 5));
+  const std::string interval = fmt::format("[{}, {}]", num(r.metric(lower), 6), num(r.metric(upper), 6));
   if (r.metric(ok) > 0.5) return "identifiable, profile 95 % " + interval;
   return "NOT identifiable from this log, profile 95 % " + interval;
 }
@@ -128,8 +128,8 @@ void report(const std::vector<CaseResult>& rs, ReportBuilder& rb) {
                       num(r.metric(m::chi2_per_dof), 3), num(r.metric(m::travel_counts), 3), cautions(r)});
   }
   t.note = "Units: N/m and N s/m for the classic set, N m/rad and N m s/rad for seed 001. The ideal sensor is "
-           "'not described' to the fit, which then takes the noise level from the residuals (chi2/dof = 1 by "
-           "construction there). counts: the position range in encoder counts. cautions: chi2/dof above 1.2 with a described "
+           "not described to the fit, which then takes the noise level from the residuals: round-off there, so its "
+           "± and z measure the solver's precision only. counts: the position range in encoder counts. cautions: chi2/dof above 1.2 with a described "
            "sensor (residuals larger than the sensor explains: model error or the encoder's rounding, which the "
            "standard errors do not cover) and fewer than 30 encoder counts moved per sample (velocities from position "
            "differences carry the rounding).";
