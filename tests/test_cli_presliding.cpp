@@ -123,6 +123,58 @@ TEST(CliPresliding, IdentifyFitsASimulatedLogWithinItsReportedErrors) {
   fs::remove_all(dir);
 }
 
+TEST(CliPresliding, GmsStiffnessesFromAGmsFrictionFile) {
+  // Four blocks (break displacements 1, 3, 6, 12 um) under a 15 um sine, 1 nm encoder, 2 mN noise
+  // (the configuration whose coverage test_identify_presliding checks over 400 seeds); the
+  // friction file gives the weights, curve, C and sigma2, and starts every k_i at twice the truth.
+  const fs::path dir = scratch("gms");
+  friction::Model m;
+  m.kind = friction::Kind::kGms;
+  m.gms = test_sets::four_blocks();
+  identify::Experiment e;
+  e.amplitude = 1.5e-5;
+  e.frequency_Hz = 5.0;
+  e.cycles = 2.0;
+  identify::MeasurementNoise n;
+  n.position_resolution = 1e-9;
+  n.force_noise = 2e-3;
+  const auto log = identify::measure(identify::simulate_experiment(e, m, 1.0).truth, n, 11);
+  {
+    std::ofstream o(dir / "log.csv");
+    o << "t,x,f\n";
+    for (std::size_t k = 0; k < log.size(); ++k)
+      o << fmt::format("{:.17g},{:.17g},{:.17g}\n", log.time[k], log.position[k], log.force[k]);
+    std::ofstream y(dir / "gms.yaml");
+    y << "friction:\n  model: gms\n  gms:\n    blocks: 4\n    coulomb: 1.0\n    stiction: 1.5\n"
+         "    stribeck_velocity: 1.0e-3\n    attraction: 2.0e3\n    viscous: 0.4\n";
+    for (int i = 0; i < 4; ++i) {
+      const auto& b = m.gms.block[static_cast<std::size_t>(i)];
+      y << fmt::format("    block{}: {{stiffness: {:.17g}, weight: {:.17g}}}\n", i + 1, 2.0 * b.stiffness, b.weight);
+    }
+  }
+  const auto r = cli("identify presliding " + (dir / "log.csv").string() + " --force f --friction " +
+                         (dir / "gms.yaml").string() + " --encoder-resolution 1e-9 --force-noise 2e-3 --fit gms --out " +
+                         (dir / "o").string() + (std::getenv("FRICTIONLAB_SANITIZED") ? " --no-profiles" : ""),
+                     dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::printf("%s", r.out.c_str());
+  const auto j = nlohmann::json::parse(slurp(dir / "o" / "presliding_fit.json"));
+  ASSERT_EQ(j["fits"].size(), 1u);
+  EXPECT_EQ(j["fits"][0]["model"], "gms");
+  const auto& ps = j["fits"][0]["parameters"];
+  ASSERT_EQ(ps.size(), 5u);  // k1..k4, initial_force
+  for (int i = 0; i < 4; ++i) {
+    const double k = m.gms.block[static_cast<std::size_t>(i)].stiffness;
+    const double v = ps[i]["value"].get<double>(), sd = ps[i]["std_error"].get<double>();
+    EXPECT_EQ(ps[i]["name"], fmt::format("k{}", i + 1));
+    EXPECT_TRUE(ps[i]["identifiable"].get<bool>()) << ps[i]["reason"];
+    EXPECT_LT(std::fabs(v - k) / sd, 4.0) << "k" << i + 1 << " " << v << " +- " << sd << " (truth " << k << ")";
+  }
+  const std::string csv = slurp(dir / "o" / "presliding_fit.csv");
+  EXPECT_EQ(csv.rfind("time [s],position [m],force [N],gms_force [N]\n", 0), 0u);
+  fs::remove_all(dir);
+}
+
 TEST(CliPresliding, AnUninformativeLogIsReportedNotIdentifiableWithTheReason) {
   const fs::path dir = scratch("uninformative");
   identify::MeasurementNoise coarse;

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <string>
 
 #include "frictionlab/scenario/scenario.hpp"
@@ -30,7 +31,10 @@ Fit run_case(const std::string& id) {
   if (!s) throw std::runtime_error("presliding-ident not registered");
   for (const auto& c : s->cases(study::Options{})) {
     if (c.id != id) continue;
-    auto sc = scenario::load(c.scenario, c.overrides);
+    auto overrides = c.overrides;
+    // Under the sanitizers a coarser profile grid (the points at 1 and 2 sd are kept).
+    if (std::getenv("FRICTIONLAB_SANITIZED")) overrides.push_back("fit.profile_points=7");
+    auto sc = scenario::load(c.scenario, overrides);
     scenario::RunOptions ro;
     ro.keep_trace = false;
     const auto o = scenario::run(sc, ro);
