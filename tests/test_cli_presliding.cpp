@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -94,7 +95,27 @@ const char* kLabSensor = " --encoder-resolution 5e-9 --force-noise 2e-3";
 TEST(CliPresliding, IdentifyFitsASimulatedLogWithinItsReportedErrors) {
   const fs::path dir = scratch("fit");
   write_log(dir / "log.csv", 1e-5, 5.0, 2000.0, lab(), 3);
-  write_static_curve(dir / "static.yaml");
+  // The static curve from the Eq. 4 fit of a constant-velocity sweep, as a user would chain them:
+  // `frictionlab identify SWEEP.csv --yaml static.yaml` (the classic set's steady curve, 1 mN noise).
+  {
+    std::ofstream o(dir / "sweep.csv");
+    o << "v,F\n";
+    std::uint64_t state = 12345;
+    const auto uniform = [&state] {  // a small LCG: reproducible noise without another library
+      state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+      return static_cast<double>(state >> 11) / 9007199254740992.0;
+    };
+    for (double v : {1e-5, 3e-5, 1e-4, 3e-4, 6e-4, 1e-3, 1.5e-3, 2e-3, 3e-3, 5e-3, 1e-2, 2e-2})
+      for (double sgn : {1.0, -1.0}) {
+        const double f = 1.0 + 0.5 * std::exp(-(v / 1e-3) * (v / 1e-3)) + 0.4 * v;
+        o << fmt::format("{:.17g},{:.17g}\n", sgn * v, sgn * f + 1e-3 * (uniform() - 0.5));
+      }
+  }
+  auto s = cli("identify " + (dir / "sweep.csv").string() + " --velocity v --force F --yaml " +
+                   (dir / "static.yaml").string(),
+               dir);
+  ASSERT_EQ(s.status, 0) << s.err;
+  ASSERT_NE(slurp(dir / "static.yaml").find("model: stribeck"), std::string::npos);
   const auto r = cli("identify presliding " + (dir / "log.csv").string() + " --time t --position x --force f --friction " +
                          (dir / "static.yaml").string() + kLabSensor + " --fit lugre --out " + (dir / "o").string(),
                      dir);
