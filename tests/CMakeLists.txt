@@ -69,3 +69,7 @@ target_compile_features(frictionlab_rt_headers_standalone PRIVATE cxx_std_20)
 add_test(NAME rt_headers_standalone
          COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target frictionlab_rt_headers_standalone)
 set_tests_properties(rt_headers_standalone PROPERTIES LABELS integration)
+
+# Hostile outputs (issue 10): the command line started from argument vectors with hostile paths.
+target_compile_definitions(test_hardening_io PRIVATE FRICTIONLAB_CLI="$<TARGET_FILE:frictionlab_cli>")
+add_dependencies(test_hardening_io frictionlab_cli)

@@ -37,6 +37,7 @@ Command add_identify(CLI::App& app) {
       ->capture_default_str();
   ident->add_option("--yaml", a->yaml, "where to write the scenario-ready YAML snippet")->capture_default_str();
   return {ident, [a] {
+            check_replaceable(a->yaml);  // before the fit: '', a folder, /dev/null, a symlink are refused
             const auto pts = identify::read_csv_points(a->file, a->columns);
             const auto fit = identify::fit_friction(pts.velocity, pts.force, a->fit, a->file);
             std::cout << fmt::format("Eq. 4 fit of {} ({} rows)\n", a->file, pts.rows) << identify::summary_text(fit);

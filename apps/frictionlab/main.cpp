@@ -1,6 +1,8 @@
 // frictionlab command line: run a scenario, list built-ins, reproduce studies, identify friction.
 // Each verb is a file of its own (commands.hpp). Exit status: 0 success, 1 a run failed (e.g.
-// diverged), 2 bad input.
+// diverged, or an output could not be written), 2 bad input (including an output that may not be
+// replaced, or an --out another run is writing), 130 interrupted by SIGINT/SIGTERM while writing
+// (temporary files removed).
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
@@ -10,6 +12,7 @@
 
 #include "commands.hpp"
 #include "frictionlab/core/error.hpp"
+#include "frictionlab/io/files.hpp"
 #include "frictionlab/version.hpp"
 #include "studies/builtin.hpp"
 
@@ -30,9 +33,16 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
+  install_interrupt_handlers();
   try {
     for (const auto& c : commands)
       if (*c.app) return c.run();
+  } catch (const Interrupted& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 130;
+  } catch (const OutputRefused& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
   } catch (const InvalidParameter& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;

@@ -25,22 +25,44 @@ struct RunArgs {
   bool quiet = false;
 };
 
+std::string command_line(const RunArgs& a) {
+  std::string c = "frictionlab run " + a.scenario;
+  for (const auto& s : a.sets) c += " --set " + s;
+  return c + " --out " + a.out;
+}
+
 int run_scenario(const RunArgs& a) {
   scenario::Scenario s = scenario::load(a.scenario, a.sets);  // throws InvalidParameter: nothing written yet
+  const fs::path out(a.out);
+  check_output_dir(out);  // before a long simulation, not after it
+  const OutputLock lock(out);
   if (!a.quiet) std::cerr << fmt::format("running {} ({})\n", s.source, s.kind);
   scenario::Outcome o = scenario::run(s);
-  const fs::path out(a.out);
-  fs::create_directories(out);
+  remove_manifest(out);  // the folder holds no consistent set until this run's manifest is written
+  std::vector<fs::path> written;
   o.trace.write_csv((out / "trace.csv").string());
+  written.emplace_back("trace.csv");
   nlohmann::json j = scenario::run_record(s, o);
   j["version"] = kVersion;
   write_file_atomic(out / "summary.json", j.dump(2) + "\n");
-  if (o.run.ok) {
-    for (const auto& [stem, fig] : o.figures) {
-      if (report::gnuplot_available()) report::render(fig, out / stem);
-      else std::cerr << "warning: gnuplot not found; figure " << stem << " skipped\n";
+  written.emplace_back("summary.json");
+  for (const auto& [stem, fig] : o.figures) {
+    if (!o.run.ok) {  // a previous run's figures must not sit beside this run's trace
+      for (const char* ext : {".png", ".svg"}) {
+        std::error_code ec;
+        const fs::path old = out / (stem + ext);
+        if (fs::symlink_status(old, ec).type() == fs::file_type::regular && fs::remove(old, ec))
+          std::cerr << "removed " << old.string() << " (a previous run's figure)\n";
+      }
+    } else if (report::gnuplot_available()) {
+      report::render(fig, out / stem);
+      written.emplace_back(stem + ".png");
+      written.emplace_back(stem + ".svg");
+    } else {
+      std::cerr << "warning: gnuplot not found; figure " << stem << " skipped\n";
     }
   }
+  write_manifest(out, written, command_line(a));  // last: names the files this run wrote
   for (const auto& e : o.metrics.entries()) std::cout << fmt::format("{:<32} {}\n", e.metric.name, e.value);
   std::cout << "wrote " << (out / "trace.csv").string() << ", " << (out / "summary.json").string() << "\n";
   if (!o.run.ok) {

@@ -332,7 +332,14 @@ std::string yaml_snippet(const DirectionalFit& fit, std::string_view source) {
     return y;
   };
   const friction::StribeckParams p = fit.params();
-  std::string y = fmt::format("# Eq. 4 friction identified by frictionlab from {} (SI: N, m/s)\n", source);
+  // The source (a user's file name) goes into a comment: a newline in it must not end the comment.
+  std::string src;
+  for (char c : source) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7f) src += fmt::format("\\x{:02x}", u);
+    else src += c;
+  }
+  std::string y = fmt::format("# Eq. 4 friction identified by frictionlab from {} (SI: N, m/s)\n", src);
   y += "friction:\n  model: stribeck\n  stribeck:\n";
   y += fmt::format("    directional: {}\n", fit.directional ? "true" : "false");
   y += set_yaml("positive", fit.positive, p.positive);

@@ -1,27 +1,32 @@
 #include "frictionlab/report/plot.hpp"
 
-#include <unistd.h>
-
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 #include <fmt/format.h>
 
 #include "frictionlab/io/files.hpp"
+#include "frictionlab/io/process.hpp"
 
 namespace frictionlab::report {
 namespace {
 
+// A gnuplot single-quoted string: no escapes and no backquote or macro substitution happen inside
+// one; a quote is doubled, and control characters (a newline would end the command) become spaces.
+// Labels are the only text that reaches gnuplot: file names never do (it writes to its stdout).
 std::string quote(const std::string& s) {
-  std::string out = "\"";
+  std::string out = "'";
   for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '\'') out += "''";
+    else if (u < 0x20 || u == 0x7f) out += ' ';
+    else out += c;
   }
-  return out + "\"";
+  return out + "'";
 }
 
 std::string datablocks(const Figure& f, std::size_t max_points) {
@@ -50,12 +55,12 @@ std::string datablocks(const Figure& f, std::size_t max_points) {
   return s;
 }
 
-std::string script(const Figure& f, const std::string& terminal, const std::string& output, std::size_t max_points) {
+std::string script(const Figure& f, const std::string& terminal, std::size_t max_points) {
   const int height = static_cast<int>(f.panels.size()) * f.panel_height_px + 40;
   std::string s = datablocks(f, max_points);
   s += fmt::format("set terminal {} size {},{} {}\n", terminal, f.width_px, height,
                    terminal == "pngcairo" ? "enhanced font 'Sans,10'" : "enhanced font 'Sans,10' background rgb 'white'");
-  s += fmt::format("set output {}\n", quote(output));
+  s += "set output\n";  // stdout: a file we opened
   s += "set grid\nset key outside right top box opaque\nset tics nomirror\n";
   s += fmt::format("set multiplot layout {},1 title {}\n", f.panels.size(), quote(f.title));
   for (std::size_t p = 0; p < f.panels.size(); ++p) {
@@ -88,39 +93,51 @@ std::string script(const Figure& f, const std::string& terminal, const std::stri
   return s;
 }
 
-void run_gnuplot(const std::string& text, const std::filesystem::path& final_path) {
-  const std::filesystem::path tmp_out = final_path.string() + ".tmp." + std::to_string(::getpid());
-  const std::filesystem::path gp = final_path.string() + ".gp.tmp." + std::to_string(::getpid());
-  std::string body = text;
-  // Point gnuplot at the temporary output; rename when it succeeded.
-  const std::string from = "set output \"" + final_path.string() + "\"";
-  if (auto pos = body.find(from); pos != std::string::npos)
-    body.replace(pos, from.size(), "set output \"" + tmp_out.string() + "\"");
-  write_file_atomic(gp, body);
-  const std::string cmd = fmt::format("gnuplot '{}' 2>'{}.err'", gp.string(), gp.string());
-  const int rc = std::system(cmd.c_str());
-  std::string err;
-  if (rc != 0) {
-    std::FILE* fe = std::fopen((gp.string() + ".err").c_str(), "r");
-    if (fe) {
-      char buf[512];
-      while (std::fgets(buf, sizeof buf, fe)) err += buf;
-      std::fclose(fe);
-    }
+bool png_complete(const std::string& bytes) {
+  static const std::string signature("\x89PNG\r\n\x1a\n", 8);
+  static const std::string iend("IEND\xae\x42\x60\x82", 8);
+  return bytes.size() > 20 && bytes.compare(0, 8, signature) == 0 && bytes.compare(bytes.size() - 8, 8, iend) == 0;
+}
+
+bool svg_complete(const std::string& bytes) {
+  const auto end = bytes.rfind("</svg>");
+  return bytes.find("<svg") != std::string::npos && end != std::string::npos &&
+         bytes.find_first_not_of(" \t\r\n", end + 6) == std::string::npos;
+}
+
+std::string read_back(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// gnuplot from an argument vector: the script on its stdin (an unnamed temporary file), the
+// figure on its stdout (our temporary file beside the target), its stderr captured.
+void run_gnuplot(const std::string& text, TempFile& out, const std::string& kind) {
+  std::FILE* in = std::tmpfile();
+  if (!in) throw std::runtime_error("cannot create a temporary file for the gnuplot script");
+  const bool written = std::fwrite(text.data(), 1, text.size(), in) == text.size() && std::fflush(in) == 0;
+  std::rewind(in);
+  const ProcessResult r = written ? run_program({FRICTIONLAB_GNUPLOT}, fileno(in), out.fd()) : ProcessResult{};
+  std::fclose(in);
+  throw_if_interrupted("drawing " + out.target().string());
+  if (!written) throw std::runtime_error("cannot write the gnuplot script for " + out.target().string());
+  if (!r.ok()) {
+    std::string why = r.error.empty() ? fmt::format("exit status {}", r.exit_code) : r.error;
+    while (!why.empty() && (why.back() == '\n' || why.back() == ' ')) why.pop_back();
+    throw std::runtime_error(fmt::format("gnuplot failed for {}: {}", out.target().string(), why));
   }
-  std::filesystem::remove(gp);
-  std::filesystem::remove(gp.string() + ".err");
-  if (rc != 0) {
-    std::filesystem::remove(tmp_out);
-    throw std::runtime_error(fmt::format("gnuplot failed for {}: {}", final_path.string(), err));
-  }
-  std::filesystem::rename(tmp_out, final_path);
+  const std::string bytes = read_back(out.path());
+  if (!(kind == "png" ? png_complete(bytes) : svg_complete(bytes)))
+    throw std::runtime_error(fmt::format("gnuplot wrote an incomplete {} for {} ({} bytes; disk full?)", kind,
+                                         out.target().string(), bytes.size()));
 }
 
 }  // namespace
 
 bool gnuplot_available() {
-  static const bool available = std::system("gnuplot --version >/dev/null 2>&1") == 0;
+  static const bool available = run_program({FRICTIONLAB_GNUPLOT, "--version"}, -1, -1).ok();
   return available;
 }
 
@@ -128,8 +145,15 @@ void render(const Figure& figure, const std::filesystem::path& stem, std::size_t
   if (stem.has_parent_path()) std::filesystem::create_directories(stem.parent_path());
   const std::filesystem::path png = stem.string() + ".png";
   const std::filesystem::path svg = stem.string() + ".svg";
-  run_gnuplot(script(figure, "pngcairo", png.string(), max_points), png);
-  run_gnuplot(script(figure, "svg", svg.string(), max_points), svg);
+  check_replaceable(png);
+  check_replaceable(svg);
+  WriteScope scope;
+  // Both drawn to temporary names first, then both renamed: a failure leaves neither.
+  TempFile png_tmp(png), svg_tmp(svg);
+  run_gnuplot(script(figure, "pngcairo", max_points), png_tmp, "png");
+  run_gnuplot(script(figure, "svg", max_points), svg_tmp, "svg");
+  png_tmp.commit(1);
+  svg_tmp.commit(1);
 }
 
 }  // namespace frictionlab::report

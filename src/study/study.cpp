@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -72,6 +73,8 @@ void ReportBuilder::figure(const std::string& stem, const report::Figure& f, con
     return;
   }
   report::render(f, dir_ / stem);
+  files_.emplace_back(stem + ".png");
+  files_.emplace_back(stem + ".svg");
   md_ += fmt::format("![{}]({}.svg)\n\n*{}*\n\n", f.title, stem, caption);
 }
 
@@ -119,6 +122,7 @@ std::vector<const Study*> choose(const std::vector<std::string>& names) {
   }
   for (const auto& n : names) {
     const Study* s = find_study(n);
+    if (s && std::find(chosen.begin(), chosen.end(), s) != chosen.end()) continue;  // named twice: runs once
     if (!s) {
       std::string all;
       for (const auto& e : studies()) all += (all.empty() ? "" : ", ") + e.name;
@@ -135,6 +139,7 @@ struct Planned {
   std::vector<Case> cases;
   std::vector<scenario::Scenario> scenarios;
   std::vector<CaseResult> results;
+  std::vector<char> refused;  // case k failed as bad input (InvalidParameter), e.g. rk4 refused
   std::size_t remaining = 0;  // cases not finished yet; guarded by the runner's mutex
 };
 
@@ -142,7 +147,7 @@ struct Planned {
 std::vector<Planned> plan(const std::vector<const Study*>& chosen, const Options& options) {
   std::vector<Planned> planned;
   for (const Study* s : chosen) {
-    Planned p{s, s->cases(options), {}, {}, 0};
+    Planned p{s, s->cases(options), {}, {}, {}, 0};
     for (auto& c : p.cases) {
       c.overrides.insert(c.overrides.end(), options.overrides.begin(), options.overrides.end());
       try {
@@ -152,6 +157,7 @@ std::vector<Planned> plan(const std::vector<const Study*>& chosen, const Options
       }
     }
     p.results.resize(p.cases.size());
+    p.refused.assign(p.cases.size(), 0);
     p.remaining = p.cases.size();
     planned.push_back(std::move(p));
   }
@@ -159,13 +165,18 @@ std::vector<Planned> plan(const std::vector<const Study*>& chosen, const Options
 }
 
 // Runs one case; a case that throws is a failed case, not the end of the others.
-void run_case(const Planned& p, std::size_t k, const Options& options, CaseResult& r) {
+void run_case(Planned& p, std::size_t k, const Options& options, CaseResult& r) {
   const Case& c = p.cases[k];
   scenario::RunOptions ro;
   ro.keep_trace = c.keep_trace || options.traces;
   r.spec = c;
   try {
     r.outcome = scenario::run(p.scenarios[k], ro);
+  } catch (const InvalidParameter& e) {
+    r.outcome = scenario::Outcome{};
+    r.outcome.run.ok = false;
+    r.outcome.run.message = e.what();
+    p.refused[k] = 1;  // each worker writes its own case's element
   } catch (const std::exception& e) {
     r.outcome = scenario::Outcome{};
     r.outcome.run.ok = false;
@@ -183,6 +194,7 @@ void run_case(const Planned& p, std::size_t k, const Options& options, CaseResul
 bool write_study(const Study& study, std::vector<CaseResult>& results, const Options& options) {
   const std::filesystem::path dir = options.out / study.name;
   std::filesystem::create_directories(dir);
+  remove_manifest(dir);  // no consistent set in the folder until this run's manifest is written
   ReportBuilder rb(dir, true);
   std::cout << "== " << study.title << " ==\n";
   rb.markdown("# " + study.title);
@@ -200,7 +212,15 @@ bool write_study(const Study& study, std::vector<CaseResult>& results, const Opt
     rb.markdown("**Failed cases:**\n\n- " + fmt::format("{}", fmt::join(failed, "\n- ")));
     for (const auto& f : failed) std::cerr << "error: " << study.name << ": " << f << "\n";
   }
-  study.report(results, rb);
+  try {
+    study.report(results, rb);
+  } catch (const Interrupted&) {
+    throw;
+  } catch (const std::exception& e) {  // e.g. every case failed: the tables have nothing to show
+    rb.markdown(fmt::format("**The report could not be built from these results:** {}", e.what()));
+    std::cerr << "error: " << study.name << ": the report could not be built: " << e.what() << "\n";
+    if (failed.empty()) failed.push_back(e.what());
+  }
 
   nlohmann::json j;
   j["study"] = study.name;
@@ -209,18 +229,25 @@ bool write_study(const Study& study, std::vector<CaseResult>& results, const Opt
   j["quick"] = options.quick;
   j["overrides"] = options.overrides;  // --set, applied to every case
   j["cases"] = nlohmann::json::array();
+  std::vector<std::filesystem::path> written = rb.figure_files();
   for (const auto& r : results) {
     nlohmann::json c = r.record;
     c["study"] = study.name;
     c["case"] = r.spec.id;
     for (const auto& [k, v] : r.spec.labels) c[k] = v;
     j["cases"].push_back(std::move(c));
-    if (options.traces && r.outcome.trace.rows() > 0)
+    if (options.traces && r.outcome.trace.rows() > 0) {
       r.outcome.trace.write_csv((dir / "traces" / (r.spec.id + ".csv")).string());
+      written.push_back(std::filesystem::path("traces") / (r.spec.id + ".csv"));
+    }
   }
   j["extra"] = rb.json();
   write_file_atomic(dir / "results.json", j.dump(2) + "\n");
   write_file_atomic(dir / "report.md", rb.markdown_text());
+  written.emplace_back("results.json");
+  written.emplace_back("report.md");
+  std::string command = "frictionlab reproduce " + invocation + " --out " + options.out.string();
+  write_manifest(dir, written, command);  // last: names the files this run wrote
   std::cout << "report: " << (dir / "report.md").string() << "\n\n" << std::flush;
   return failed.empty();
 }
@@ -230,6 +257,8 @@ bool write_study(const Study& study, std::vector<CaseResult>& results, const Opt
 int reproduce(const std::vector<std::string>& names, const Options& options) {
   if (options.jobs < 1) throw InvalidParameter(fmt::format("--jobs must be >= 1, got {}", options.jobs));
   std::vector<Planned> planned = plan(choose(names), options);
+  check_output_dir(options.out);  // before the cases run, not after them
+  const OutputLock out_lock(options.out);
   struct Task {
     std::size_t study, index;
   };
@@ -280,7 +309,8 @@ int reproduce(const std::vector<std::string>& names, const Options& options) {
       reporting = true;
       if (progress) std::fprintf(stderr, "\r%-60s\r", "");  // the report's output starts on a clean line
     }
-    if (!write_study(*p.study, p.results, options)) status = 1;
+    if (!write_study(*p.study, p.results, options)) status = std::max(status, 1);
+    if (std::find(p.refused.begin(), p.refused.end(), 1) != p.refused.end()) status = 2;
     p.results = {};  // the kept traces of a finished study are not needed any more
     std::lock_guard<std::mutex> lock(mutex);
     reporting = false;

@@ -7,8 +7,12 @@
 //   <study>/report.md        tables and figures
 //   <study>/results.json     every case: study, case, labels, metrics, parameters used
 //   <study>/*.png, *.svg     figures;  <study>/traces/<case>.csv with --traces
+//   <study>/manifest.json    the files above that this run wrote, written last
 // and prints each table on stdout. A case that fails (diverges) is reported as failed, the
-// others still run, and the exit status is 1.
+// others still run, and the exit status is 1 (2 when a case's configuration was refused as bad
+// input, e.g. rk4 where it is unstable). results.json and report.md are written even when every
+// case failed (or the study's report could not be built from them), with the failures in them.
+// The output folder is checked before anything runs and locked against a second concurrent run.
 #include <filesystem>
 #include <functional>
 #include <map>
@@ -67,9 +71,11 @@ class ReportBuilder {
   nlohmann::json& json() { return extra_; }               // study-level extras for results.json
   const std::filesystem::path& dir() const { return dir_; }
   std::string markdown_text() const { return md_; }
+  const std::vector<std::filesystem::path>& figure_files() const { return files_; }  // relative to dir()
 
  private:
   std::filesystem::path dir_;
+  std::vector<std::filesystem::path> files_;
   bool print_;
   std::string md_;
   nlohmann::json extra_ = nlohmann::json::object();
@@ -92,7 +98,8 @@ const Study* find_study(const std::string& name);
 // Runs the cases of all chosen studies on one pool of `jobs` threads (in list order, so a long
 // case of one study overlaps the next study's cases) while the calling thread builds each
 // study's report, in study order, as soon as that study's cases are done, then frees its
-// traces. Results do not depend on `jobs`. Returns 0 when every case ran, 1 when any failed.
+// traces. Results do not depend on `jobs`. Returns 0 when every case ran, 1 when any failed, 2
+// when any was refused as bad input. A study named twice runs once.
 // Throws InvalidParameter for bad input, before anything runs.
 int reproduce(const std::vector<std::string>& names, const Options& options);
 

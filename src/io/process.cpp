@@ -1,0 +1,76 @@
+#include "frictionlab/io/process.hpp"
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+
+#include "frictionlab/io/files.hpp"
+
+extern char** environ;
+
+namespace frictionlab {
+
+ProcessResult run_program(const std::vector<std::string>& argv, int stdin_fd, int stdout_fd) {
+  ProcessResult r;
+  if (argv.empty()) {
+    r.error = "no program named";
+    return r;
+  }
+  std::FILE* err = std::tmpfile();  // unnamed: nothing to clean up, nothing to collide with
+  if (!err) {
+    r.error = std::string("cannot create a temporary file: ") + std::strerror(errno);
+    return r;
+  }
+  const int null_fd = ::open("/dev/null", O_RDWR | O_CLOEXEC);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, stdin_fd >= 0 ? stdin_fd : null_fd, 0);
+  posix_spawn_file_actions_adddup2(&actions, stdout_fd >= 0 ? stdout_fd : null_fd, 1);
+  posix_spawn_file_actions_adddup2(&actions, fileno(err), 2);
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  ::pid_t pid = 0;
+  const int rc = ::posix_spawnp(&pid, args[0], &actions, nullptr, args.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (null_fd >= 0) ::close(null_fd);
+  if (rc != 0) {
+    std::fclose(err);
+    r.error = "cannot run " + argv[0] + ": " + std::strerror(rc);
+    return r;
+  }
+  r.started = true;
+  int status = 0;
+  bool stopped = false;
+  for (;;) {
+    const ::pid_t w = ::waitpid(pid, &status, 0);
+    if (w == pid) break;
+    if (w < 0 && errno != EINTR) {
+      r.error = std::string("waiting for ") + argv[0] + ": " + std::strerror(errno);
+      break;
+    }
+    if (interrupted() && !stopped) {
+      ::kill(pid, SIGTERM);
+      stopped = true;
+    }
+  }
+  r.interrupted = stopped || interrupted();
+  if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) r.signal = WTERMSIG(status);
+  std::rewind(err);
+  char buf[4096];
+  const std::size_t n = std::fread(buf, 1, sizeof buf, err);
+  r.error.append(buf, n);
+  if (n == sizeof buf) r.error += "...";
+  std::fclose(err);
+  if (r.error.empty() && r.signal) r.error = argv[0] + " was ended by signal " + std::to_string(r.signal);
+  return r;
+}
+
+}  // namespace frictionlab

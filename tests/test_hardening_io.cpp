@@ -1,0 +1,380 @@
+// Hostile-input regression tests for outputs (issue 10, part A): no shell or gnuplot injection
+// through paths or labels, only regular files replaced, outputs whole or absent (temporary files
+// removed on failure and on SIGINT/SIGTERM), a manifest written last, one run per --out, --out
+// checked before simulating, study reports written when every case fails, exit codes.
+//
+// The command line is started here from an argument vector (fork + execv), never through a
+// shell, so the hostile paths reach it byte for byte.
+#include <gtest/gtest.h>
+
+#include <fcntl.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "frictionlab/io/files.hpp"
+#include "frictionlab/report/plot.hpp"
+
+namespace fs = std::filesystem;
+using namespace frictionlab;
+
+namespace {
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+struct Spawn {
+  std::vector<std::string> args;
+  fs::path cwd;                      // the child's working folder (where a "touch PWNED" would land)
+  std::string path_prefix;           // prepended to PATH (a fake gnuplot)
+  long file_size_limit = -1;         // RLIMIT_FSIZE in bytes: a full disk, portably
+};
+
+struct Child {
+  pid_t pid = -1;
+  fs::path dir;
+};
+
+Child start(const Spawn& s) {
+  Child c;
+  c.dir = s.cwd;
+  const std::string out = (s.cwd / "stdout.txt").string(), err = (s.cwd / "stderr.txt").string();
+  std::vector<std::string> argv{FRICTIONLAB_CLI};
+  argv.insert(argv.end(), s.args.begin(), s.args.end());
+  std::vector<char*> a;
+  for (auto& x : argv) a.push_back(x.data());
+  a.push_back(nullptr);
+  std::string path = s.path_prefix.empty() ? std::string(::getenv("PATH")) : s.path_prefix + ":" + ::getenv("PATH");
+  c.pid = ::fork();
+  if (c.pid == 0) {
+    if (::chdir(s.cwd.c_str()) != 0) ::_exit(120);
+    const int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (o < 0 || e < 0) ::_exit(121);
+    ::dup2(o, 1);
+    ::dup2(e, 2);
+    ::setenv("PATH", path.c_str(), 1);
+    if (s.file_size_limit >= 0) {
+      std::signal(SIGXFSZ, SIG_IGN);  // writes past the limit fail with EFBIG instead
+      const rlimit rl{static_cast<rlim_t>(s.file_size_limit), static_cast<rlim_t>(s.file_size_limit)};
+      ::setrlimit(RLIMIT_FSIZE, &rl);
+    }
+    ::execv(a[0], a.data());
+    ::_exit(122);
+  }
+  return c;
+}
+
+struct Result {
+  int status;
+  std::string out, err;
+};
+
+Result finish(const Child& c) {
+  int st = 0;
+  ::waitpid(c.pid, &st, 0);
+  return {WIFEXITED(st) ? WEXITSTATUS(st) : 1000 + WTERMSIG(st), slurp(c.dir / "stdout.txt"), slurp(c.dir / "stderr.txt")};
+}
+
+Result cli(const Spawn& s) { return finish(start(s)); }
+
+fs::path scratch(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("frictionlab_hardening_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p;
+}
+
+std::vector<std::string> temporaries(const fs::path& dir) {
+  std::vector<std::string> t;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.path().filename().string().find(".tmp.") != std::string::npos) t.push_back(e.path().string());
+  return t;
+}
+
+// Every file under dir whose name is not one we expect a run to write.
+std::vector<std::string> strays(const fs::path& dir, const std::vector<std::string>& allowed) {
+  std::vector<std::string> s;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    if (!e.is_regular_file()) continue;
+    const std::string n = e.path().filename().string();
+    if (std::find(allowed.begin(), allowed.end(), n) == allowed.end()) s.push_back(e.path().string());
+  }
+  return s;
+}
+
+bool png_whole(const fs::path& p) {
+  const std::string b = slurp(p);
+  return b.size() > 100 && b.compare(0, 8, std::string("\x89PNG\r\n\x1a\n", 8)) == 0 &&
+         b.compare(b.size() - 8, 8, std::string("IEND\xae\x42\x60\x82", 8)) == 0;
+}
+
+bool svg_whole(const fs::path& p) {
+  const std::string b = slurp(p);
+  return b.find("<svg") != std::string::npos && b.find("</svg>") != std::string::npos;
+}
+
+const std::vector<std::string> kRunFiles{"trace.csv",  "summary.json", "signals.png", "signals.svg",
+                                         "manifest.json", ".frictionlab.lock", "stdout.txt", "stderr.txt"};
+
+void write_fake_gnuplot(const fs::path& bin, const std::string& body) {
+  fs::create_directories(bin);
+  std::ofstream(bin / "gnuplot") << "#!/bin/sh\nif [ \"$1\" = --version ]; then echo 'gnuplot 5.4 fake'; exit 0; fi\n"
+                                 << body << "\n";
+  fs::permissions(bin / "gnuplot", fs::perms::owner_all);
+}
+
+const char* kShort = "loop.duration=0.3";
+
+}  // namespace
+
+// Every shell and gnuplot metacharacter, spaces, unicode and a newline in --out: nothing runs,
+// the figures land whole under the folder named, and no other file appears anywhere.
+TEST(HardeningIo, OutPathWithMetacharactersRunsNothing) {
+  const fs::path dir = scratch("inject");
+  const std::vector<std::string> outs{
+      "out/x'; touch PWNED1; echo '",
+      "out/a`touch PWNED2`b $(touch PWNED3) \"q\" \\ ; | & < > * ? ! # ~ { } [ ] @ % ^",
+      "out/new\nline 'set output \"PWNED4\"' ünïcødé ∑ 東京",
+  };
+  for (const auto& o : outs) {
+    const auto r = cli({{"run", "mass_lugre_pid", "--set", kShort, "--quiet", "--out", o}, dir});
+    ASSERT_EQ(r.status, 0) << o << "\n" << r.err;
+    const fs::path out = dir / o;
+    EXPECT_TRUE(png_whole(out / "signals.png")) << o;
+    EXPECT_TRUE(svg_whole(out / "signals.svg")) << o;
+    EXPECT_TRUE(fs::is_regular_file(out / "trace.csv")) << o;
+    EXPECT_TRUE(temporaries(dir).empty()) << o;
+  }
+  EXPECT_EQ(strays(dir, kRunFiles), std::vector<std::string>{});  // no PWNED*, no stray script or output
+  fs::remove_all(dir);
+}
+
+// Labels are the only text that reaches gnuplot; a backquote, a quote, a newline or a gnuplot
+// command in one is drawn as text, never run.
+TEST(HardeningIo, FigureLabelsAreNotGnuplotCode) {
+  if (!report::gnuplot_available()) GTEST_SKIP() << "gnuplot not installed";
+  const fs::path dir = scratch("labels");
+  const fs::path cwd = fs::current_path();
+  fs::current_path(dir);
+  report::Figure f;
+  f.title = "t`touch PWNED_T`'\"; system('touch PWNED_S')\nset output 'PWNED_O'";
+  report::Panel p;
+  p.title = "p\\\"`touch PWNED_P`";
+  p.xlabel = "x'; ! touch PWNED_X";
+  p.ylabel = "@y `touch PWNED_Y`";
+  p.x_tick_labels = {"a'b", "`touch PWNED_K`"};
+  p.series.push_back({"s' with lines; system(\"touch PWNED_L\") #", {0, 1}, {1, 2}});
+  f.panels.push_back(p);
+  report::render(f, dir / "fig");
+  fs::current_path(cwd);
+  EXPECT_TRUE(png_whole(dir / "fig.png"));
+  EXPECT_TRUE(svg_whole(dir / "fig.svg"));
+  EXPECT_NE(slurp(dir / "fig.svg").find("touch PWNED"), std::string::npos);  // drawn as text
+  EXPECT_EQ(strays(dir, {"fig.png", "fig.svg"}), std::vector<std::string>{});
+  fs::remove_all(dir);
+}
+
+// Only regular files are replaced: devices, symlinks, fifos and folders are refused, untouched.
+TEST(HardeningIo, WritesNeverReplaceNonRegularFiles) {
+  const fs::path dir = scratch("nonregular");
+  std::ofstream(dir / "target.txt") << "keep me\n";
+  fs::create_symlink(dir / "target.txt", dir / "link.yaml");
+  ASSERT_EQ(::mkfifo((dir / "fifo.yaml").c_str(), 0600), 0);
+  fs::create_directories(dir / "folder.yaml");
+  for (const fs::path& p : {fs::path("/dev/null"), dir / "link.yaml", dir / "fifo.yaml", dir / "folder.yaml"}) {
+    try {
+      write_file_atomic(p, "x");
+      ADD_FAILURE() << p << " was written";
+    } catch (const OutputRefused& e) {
+      EXPECT_NE(std::string(e.what()).find("refusing to replace '" + p.string() + "'"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW(write_file_atomic("", "x"), OutputRefused);
+  EXPECT_TRUE(fs::is_character_file("/dev/null"));
+  EXPECT_TRUE(fs::is_symlink(dir / "link.yaml"));
+  EXPECT_TRUE(fs::is_fifo(dir / "fifo.yaml"));
+  EXPECT_EQ(slurp(dir / "target.txt"), "keep me\n");
+  EXPECT_TRUE(temporaries(dir).empty());
+
+  // The same through the command line, before the fit runs: exit 2 with the reason.
+  std::ofstream(dir / "log.csv") << "velocity,force\n0.1,1.1\n0.2,1.2\n-0.1,-1.1\n-0.2,-1.2\n0.3,1.3\n";
+  for (const std::string& y : {std::string("/dev/null"), (dir / "link.yaml").string(), (dir / "fifo.yaml").string(),
+                              (dir / "folder.yaml").string(), std::string()}) {
+    const auto r = cli({{"identify", (dir / "log.csv").string(), "--force", "force", "--yaml", y}, dir});
+    EXPECT_EQ(r.status, 2) << "--yaml '" << y << "'\n" << r.err;
+    EXPECT_NE(r.err.find(y.empty() ? "name is empty" : "refusing to replace"), std::string::npos) << r.err;
+  }
+  EXPECT_TRUE(fs::is_character_file("/dev/null"));
+  EXPECT_TRUE(fs::is_symlink(dir / "link.yaml"));
+  EXPECT_EQ(slurp(dir / "target.txt"), "keep me\n");
+  EXPECT_TRUE(temporaries(dir).empty());
+  fs::remove_all(dir);
+}
+
+// A full disk (RLIMIT_FSIZE) at the trace, or in the figures: exit 1, nothing truncated under a
+// final name, no temporary files, no manifest.
+TEST(HardeningIo, FullDiskLeavesNoPartialFiles) {
+  const fs::path dir = scratch("full");
+  // Sizes of a whole run, to place the limit inside the trace and inside the figures.
+  auto r = cli({{"run", "mass_lugre_pid", "--set", kShort, "--quiet", "--out", "whole"}, dir});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto trace = fs::file_size(dir / "whole/trace.csv");
+  const auto png = fs::file_size(dir / "whole/signals.png");
+  const auto svg = fs::file_size(dir / "whole/signals.svg");
+  const auto summary = fs::file_size(dir / "whole/summary.json");
+  const auto biggest_data = std::max(trace, summary);
+  ASSERT_GT(std::max(png, svg), biggest_data + 1000) << "a figure must be the largest file for this test";
+  for (const long limit : {static_cast<long>(trace / 2), static_cast<long>(biggest_data + 10)}) {
+    const std::string o = "limit" + std::to_string(limit);
+    r = cli({{"run", "mass_lugre_pid", "--set", kShort, "--quiet", "--out", o}, dir, "", limit});
+    EXPECT_EQ(r.status, 1) << limit << "\n" << r.err;
+    const bool said = r.err.find("cannot write") != std::string::npos || r.err.find("incomplete png") != std::string::npos;
+    EXPECT_TRUE(said) << r.err;
+    EXPECT_TRUE(temporaries(dir / o).empty()) << limit;
+    EXPECT_FALSE(fs::exists(dir / o / "signals.png")) << limit;
+    EXPECT_FALSE(fs::exists(dir / o / "signals.svg")) << limit;
+    EXPECT_FALSE(fs::exists(dir / o / "manifest.json")) << limit;
+    if (limit < static_cast<long>(trace)) {
+      EXPECT_FALSE(fs::exists(dir / o / "trace.csv"));
+    }
+  }
+  fs::remove_all(dir);
+}
+
+// gnuplot that writes half a figure and exits 0, or fails: exit 1, no figure under its name.
+TEST(HardeningIo, IncompleteOrFailedFiguresAreNotKept) {
+  const fs::path dir = scratch("badplot");
+  write_fake_gnuplot(dir / "half", "cat >/dev/null; printf '\\211PNG\\r\\n\\032\\nhalf'; exit 0");
+  auto r = cli({{"run", "mass_lugre_pid", "--set", kShort, "--quiet", "--out", "o1"}, dir, (dir / "half").string()});
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.err.find("incomplete png"), std::string::npos) << r.err;
+  write_fake_gnuplot(dir / "fail", "cat >/dev/null; echo 'line 3: no such terminal' >&2; exit 1");
+  r = cli({{"run", "mass_lugre_pid", "--set", kShort, "--quiet", "--out", "o2"}, dir, (dir / "fail").string()});
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.err.find("gnuplot failed for o2/signals.png: line 3: no such terminal"), std::string::npos) << r.err;
+  for (const char* o : {"o1", "o2"}) {
+    EXPECT_FALSE(fs::exists(dir / o / "signals.png")) << o;
+    EXPECT_FALSE(fs::exists(dir / o / "manifest.json")) << o;
+    EXPECT_TRUE(temporaries(dir / o).empty()) << o;
+  }
+  fs::remove_all(dir);
+}
+
+// SIGINT or SIGTERM while gnuplot draws: reported as interrupted (exit 130), not "gnuplot
+// failed", with the temporary files removed.
+TEST(HardeningIo, SignalDuringFiguresIsInterruptedAndCleansUp) {
+  const fs::path dir = scratch("signal");
+  write_fake_gnuplot(dir / "slow", "cat >/dev/null; printf x; touch \"$MARK\"; sleep 30");
+  for (const int sig : {SIGINT, SIGTERM}) {
+    const std::string o = "o" + std::to_string(sig);
+    const fs::path mark = dir / ("started" + std::to_string(sig));
+    ::setenv("MARK", mark.c_str(), 1);
+    const Child c = start({{"run", "mass_lugre_pid", "--set", kShort, "--quiet", "--out", o}, dir,
+                           (dir / "slow").string()});
+    for (int i = 0; i < 600 && !fs::exists(mark); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    ASSERT_TRUE(fs::exists(mark)) << "the fake gnuplot never started";
+    EXPECT_FALSE(temporaries(dir / o).empty());  // the figure is being written to a temporary name
+    ::kill(c.pid, sig);
+    const auto t0 = std::chrono::steady_clock::now();
+    const Result r = finish(c);
+    EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(20));  // gnuplot was stopped
+    EXPECT_EQ(r.status, 130) << r.err;
+    EXPECT_NE(r.err.find(sig == SIGINT ? "interrupted (SIGINT)" : "interrupted (SIGTERM)"), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("gnuplot failed"), std::string::npos) << r.err;
+    EXPECT_TRUE(temporaries(dir / o).empty()) << o;
+    EXPECT_FALSE(fs::exists(dir / o / "signals.png"));
+    EXPECT_FALSE(fs::exists(dir / o / "manifest.json"));
+  }
+  ::unsetenv("MARK");
+  fs::remove_all(dir);
+}
+
+// A signal inside a write: the writer stops, removes its temporary file and says so.
+TEST(HardeningIo, InterruptedWriteRemovesItsTemporary) {
+  const fs::path dir = scratch("interrupt");
+  install_interrupt_handlers();
+  {
+    WriteScope scope;
+    std::raise(SIGTERM);  // handled: only a flag is set
+    EXPECT_TRUE(interrupted());
+    try {
+      write_file_atomic(dir / "a.txt", "data");
+      ADD_FAILURE() << "not interrupted";
+    } catch (const Interrupted& e) {
+      EXPECT_NE(std::string(e.what()).find("interrupted (SIGTERM) while writing"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_FALSE(fs::exists(dir / "a.txt"));
+  EXPECT_TRUE(temporaries(dir).empty());
+  fs::remove_all(dir);
+}
+
+// The manifest names exactly the files the run wrote, with their sizes; it is withdrawn while a
+// rerun writes, and a failed rerun removes the old figures instead of leaving them beside it.
+TEST(HardeningIo, ManifestNamesTheRunsFiles) {
+  const fs::path dir = scratch("manifest");
+  auto r = cli({{"run", "mass_lugre_pid", "--set", kShort, "--quiet", "--out", "o"}, dir});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(slurp(dir / "o/manifest.json"));
+  std::vector<std::string> names;
+  for (const auto& f : j["files"]) {
+    names.push_back(f["name"]);
+    EXPECT_EQ(f["bytes"].get<std::uintmax_t>(), fs::file_size(dir / "o" / f["name"].get<std::string>()));
+  }
+  EXPECT_EQ(names, (std::vector<std::string>{"trace.csv", "summary.json", "signals.png", "signals.svg"}));
+  EXPECT_NE(j["command"].get<std::string>().find("frictionlab run mass_lugre_pid --set loop.duration=0.3"),
+            std::string::npos);
+  // A rerun that diverges (exit 1): its trace and summary, no stale figures.
+  r = cli({{"run", "mass_lugre_pid", "--set", kShort, "--set", "pid.kp=1e15", "--quiet", "--out", "o"}, dir});
+  if (r.status == 1) {
+    EXPECT_FALSE(fs::exists(dir / "o/signals.png"));
+    const auto m = nlohmann::json::parse(slurp(dir / "o/manifest.json"));
+    EXPECT_EQ(m["files"].size(), 2u) << m.dump();
+  } else {
+    ADD_FAILURE() << "pid.kp=1e15 was expected to diverge: " << r.status << "\n" << r.err;
+  }
+  fs::remove_all(dir);
+}
+
+// A second run into a folder another run is writing is refused; --out is checked before the
+// simulation starts.
+TEST(HardeningIo, OutIsLockedAndCheckedBeforeRunning) {
+  const fs::path dir = scratch("lock");
+  fs::create_directories(dir / "busy");
+  {
+    const OutputLock held(dir / "busy");
+    const auto r = cli({{"run", "mass_lugre_pid", "--set", kShort, "--out", "busy"}, dir});
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_NE(r.err.find("another frictionlab run is writing to 'busy'"), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("running"), std::string::npos) << "refused only after simulating:\n" << r.err;
+    EXPECT_FALSE(fs::exists(dir / "busy/trace.csv"));
+    const auto q = cli({{"reproduce", "core-lugre-ff", "--quick", "--out", "busy"}, dir});
+    EXPECT_EQ(q.status, 2) << q.err;
+    EXPECT_NE(q.err.find("another frictionlab run is writing"), std::string::npos) << q.err;
+  }
+  std::ofstream(dir / "file") << "x";
+  for (const std::string& o : {std::string("file/sub"), std::string("file"), std::string()}) {
+    const auto r = cli({{"run", "mass_lugre_pid", "--set", "loop.duration=100", "--out", o}, dir});
+    EXPECT_EQ(r.status, 2) << "'" << o << "'\n" << r.err;
+    EXPECT_NE(r.err.find("output folder"), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("running"), std::string::npos) << "checked only after simulating:\n" << r.err;
+  }
+  fs::remove_all(dir);
+}
