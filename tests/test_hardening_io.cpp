@@ -17,6 +17,7 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -376,5 +377,55 @@ TEST(HardeningIo, OutIsLockedAndCheckedBeforeRunning) {
     EXPECT_NE(r.err.find("output folder"), std::string::npos) << r.err;
     EXPECT_EQ(r.err.find("running"), std::string::npos) << "checked only after simulating:\n" << r.err;
   }
+  fs::remove_all(dir);
+}
+
+// A panel whose series hold no finite point (every case of a study failed) is drawn as "no finite
+// data", not a gnuplot error.
+TEST(HardeningIo, PanelWithoutFiniteDataIsDrawnEmpty) {
+  if (!report::gnuplot_available()) GTEST_SKIP() << "gnuplot not installed";
+  const fs::path dir = scratch("nodata");
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  report::Figure f;
+  report::Panel a, b, c;
+  a.series.push_back({"all nan", {nan, 1.0}, {2.0, nan}});
+  a.log_y = true;
+  b.series.push_back({"fine", {0, 1}, {1, 2}});
+  f.panels = {a, b, c};  // c has no series at all
+  report::render(f, dir / "fig");
+  EXPECT_TRUE(png_whole(dir / "fig.png"));
+  EXPECT_NE(slurp(dir / "fig.svg").find("no finite data"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+// When every case of a study fails, results.json and report.md are still written, with the
+// failures in them; a study named twice runs once; the rk4 refusal is exit 2 as under `run`.
+TEST(HardeningIo, ReproduceEveryCaseFailedStillReports) {
+  const fs::path dir = scratch("allfail");
+  auto r = cli({{"reproduce", "core-lugre-ff", "core-lugre-ff", "--quick", "--quiet", "--set", "pid.kp=1e12", "--out",
+                 "o"},
+                dir});
+  EXPECT_EQ(r.status, 1) << r.err;
+  const auto j = nlohmann::json::parse(slurp(dir / "o/core-lugre-ff/results.json"));
+  ASSERT_FALSE(j["cases"].empty());
+  for (const auto& c : j["cases"]) EXPECT_EQ(c["ok"], false) << c.dump();
+  const std::string md = slurp(dir / "o/core-lugre-ff/report.md");
+  EXPECT_NE(md.find("**Failed cases:**"), std::string::npos) << md;
+  EXPECT_NE(md.find("diverged"), std::string::npos) << md;
+  EXPECT_TRUE(fs::exists(dir / "o/core-lugre-ff/manifest.json"));
+  std::size_t headings = 0;
+  for (std::size_t p = r.out.find("== "); p != std::string::npos; p = r.out.find("== ", p + 1))
+    if (p == 0 || r.out[p - 1] == '\n') ++headings;
+  EXPECT_EQ(headings, 1u) << r.out;
+
+  const auto run = cli({{"run", std::string(FRICTIONLAB_SOURCE_DIR) + "/scenarios/ekbf_sim.yaml", "--set",
+                         "loop.integrator.method=rk4", "--out", "rk"},
+                        dir});
+  EXPECT_EQ(run.status, 2) << run.err;
+  EXPECT_NE(run.err.find("rk4 cannot pass"), std::string::npos) << run.err;
+  r = cli({{"reproduce", "ekbf-sim", "--quick", "--quiet", "--set", "loop.integrator.method=rk4", "--out", "o"}, dir});
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("rk4 cannot pass"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::exists(dir / "o/ekbf-sim/results.json"));
   fs::remove_all(dir);
 }

@@ -55,6 +55,13 @@ std::string datablocks(const Figure& f, std::size_t max_points) {
   return s;
 }
 
+bool has_finite_point(const Panel& p) {
+  for (const Series& se : p.series)
+    for (std::size_t k = 0; k < se.x.size() && k < se.y.size(); ++k)
+      if (std::isfinite(se.x[k]) && std::isfinite(se.y[k])) return true;
+  return false;
+}
+
 std::string script(const Figure& f, const std::string& terminal, std::size_t max_points) {
   const int height = static_cast<int>(f.panels.size()) * f.panel_height_px + 40;
   std::string s = datablocks(f, max_points);
@@ -76,8 +83,9 @@ std::string script(const Figure& f, const std::string& terminal, std::size_t max
     } else {
       s += "set xtics autofreq\nset autoscale x\n";
     }
-    if (pa.series.empty()) {
-      s += "set key off\nplot NaN notitle\nset key on\n";
+    if (!has_finite_point(pa)) {  // gnuplot refuses to autoscale nothing ("all points y value undefined")
+      s += "unset logscale y\nset label 1 'no finite data' at graph 0.5, 0.5 center\n";
+      s += "set xrange [0:1]\nset yrange [0:1]\nplot -1 notitle\nunset label 1\nset autoscale xy\n";
       continue;
     }
     s += "plot ";
