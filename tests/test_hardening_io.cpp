@@ -429,3 +429,17 @@ TEST(HardeningIo, ReproduceEveryCaseFailedStillReports) {
   EXPECT_TRUE(fs::exists(dir / "o/ekbf-sim/results.json"));
   fs::remove_all(dir);
 }
+
+// A newline in the log's file name stays inside the YAML comment (escaped), never a YAML line.
+TEST(HardeningIo, IdentifyFileNameNotInjectedIntoYaml) {
+  const fs::path dir = scratch("yamlname");
+  const std::string name = "log\nfriction: {model: none}\n.csv";
+  std::ofstream(dir / name) << "# a comment\nvelocity,force\n0.1,1.1\n0.2,1.2\n-0.1,-1.1\n-0.2,-1.2\n0.3,1.3\n0,0.5\n";
+  const auto r = cli({{"identify", name, "--force", "force", "--yaml", "f.yaml"}, dir});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string y = slurp(dir / "f.yaml");
+  EXPECT_EQ(y.find("\nfriction: {model: none}"), std::string::npos) << y;
+  EXPECT_NE(y.find("log\\x0afriction: {model: none}\\x0a.csv"), std::string::npos) << y;
+  EXPECT_NE(r.out.find("skipped 1 comment line (not data); 1 rows at velocity 0 not used"), std::string::npos) << r.out;
+  fs::remove_all(dir);
+}

@@ -1,5 +1,7 @@
 // `frictionlab identify LOG.csv`: seed 000's Eq. 4 fitted to a user's log, with uncertainty and a
 // scenario-ready YAML snippet.
+#include <unistd.h>
+
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -10,6 +12,7 @@
 #include "commands.hpp"
 #include "frictionlab/identify/csv_log.hpp"
 #include "frictionlab/identify/stribeck_fit.hpp"
+#include "frictionlab/io/csv.hpp"
 #include "frictionlab/io/files.hpp"
 
 namespace frictionlab::cli {
@@ -38,13 +41,22 @@ Command add_identify(CLI::App& app) {
   ident->add_option("--yaml", a->yaml, "where to write the scenario-ready YAML snippet")->capture_default_str();
   return {ident, [a] {
             check_replaceable(a->yaml);  // before the fit: '', a folder, /dev/null, a symlink are refused
-            const auto pts = identify::read_csv_points(a->file, a->columns);
+            const bool tty = ::isatty(2) != 0;
+            const auto progress = [tty](std::size_t rows) {
+              if (tty) std::cerr << "\rread " << rows << " rows" << std::flush;
+            };
+            const auto pts = identify::read_csv_points(a->file, a->columns, progress);
+            std::size_t at_rest = 0;
+            for (double v : pts.velocity) at_rest += v == 0.0 ? 1 : 0;
+            if (tty) std::cerr << "\rread " << pts.rows << " rows; fitting...\n" << std::flush;
             const auto fit = identify::fit_friction(pts.velocity, pts.force, a->fit, a->file);
-            std::cout << fmt::format("Eq. 4 fit of {} ({} rows)\n", a->file, pts.rows) << identify::summary_text(fit);
+            std::cout << fmt::format("Eq. 4 fit of {} ({} rows; {}", printable(a->file, 200), pts.rows, pts.skipped);
+            if (at_rest) std::cout << fmt::format("; {} rows at velocity 0 not used: sgn(0) says nothing about the curve", at_rest);
+            std::cout << ")\n" << identify::summary_text(fit);
             const std::filesystem::path yaml(a->yaml);
             if (yaml.has_parent_path()) std::filesystem::create_directories(yaml.parent_path());
             write_file_atomic(yaml, identify::yaml_snippet(fit, a->file));
-            std::cout << "wrote " << yaml.string() << "\n";
+            std::cout << "wrote " << printable(yaml.string(), 200) << "\n";
             return 0;
           }};
 }

@@ -158,12 +158,8 @@ Eigen::Matrix<double, 5, 5> covariance_at(const Points& pts, const std::array<do
   return s2 * (d.asDiagonal() * pinv * d.asDiagonal());
 }
 
-}  // namespace
-
-FitResult fit_stribeck(std::span<const double> velocity, std::span<const double> friction_force,
-                       const FitOptions& options, std::string_view source) {
-  validate(options, "fit");
-  const Points pts = usable(velocity, friction_force, source);
+// The fit of points scaled to |v|, |f| <= 1 (sv, sf: the scales, for the notes' numbers).
+FitResult fit_unit(const Points& pts, const FitOptions& options, double sv, double sf) {
   FitResult reduced = fit_reduced(pts);
   if (pts.v.size() < 6) {
     reduced.reason = FitResult::Reason::kTooFewPoints;
@@ -224,13 +220,13 @@ FitResult fit_stribeck(std::span<const double> velocity, std::span<const double>
   // its covariance means nothing, and its "Stribeck term" is usually a few biased slow points.
   if (!(full.z_stribeck >= options.identifiability_z)) {
     why = fmt::format("the Stribeck drop beta2 - beta1 = {:.4g} is within {:.2f} standard errors of zero (need {})",
-                      full.set.beta2 - full.set.beta1, full.z_stribeck, options.identifiability_z);
+                      (full.set.beta2 - full.set.beta1) * sf, full.z_stribeck, options.identifiability_z);
     reason = Reason::kDropNotResolved;
   } else if (at(full.set.gamma, kGammaMin) || at(full.set.gamma, kGammaMax)) {
     why = fmt::format("gamma ended on its search bound {:.3g} (allowed [{}, {}])", full.set.gamma, kGammaMin, kGammaMax);
     reason = Reason::kOnBound;
   } else if (at(full.set.v_o, vmin / kVoSpan) || at(full.set.v_o, vmax * kVoSpan)) {
-    why = fmt::format("v_o ended on its search bound {:.3g} m/s", full.set.v_o);
+    why = fmt::format("v_o ended on its search bound {:.3g} m/s", full.set.v_o * sv);
     reason = Reason::kOnBound;
   } else if (!(condition <= options.max_condition)) {
     why = fmt::format("J^T J is singular (condition {:.3g})", condition);
@@ -249,6 +245,83 @@ FitResult fit_stribeck(std::span<const double> velocity, std::span<const double>
   reduced.reason = reason;
   reduced.note = "gamma and v_o not identifiable: " + why + "; reporting beta2 = beta1";
   return reduced;
+}
+
+// Equal-count bins of consecutive speeds, never across v = 0: each bin's mean (v, f).
+Points binned(const Points& pts, std::size_t per_bin) {
+  std::vector<std::size_t> order(pts.v.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return pts.v[a] < pts.v[b]; });
+  Points out;
+  std::size_t i = 0;
+  while (i < order.size()) {
+    const bool negative = pts.v[order[i]] < 0;
+    double sv = 0, sf = 0;
+    std::size_t n = 0;
+    for (; i < order.size() && n < per_bin && (pts.v[order[i]] < 0) == negative; ++i, ++n) {
+      sv += pts.v[order[i]];
+      sf += pts.f[order[i]];
+    }
+    out.v.push_back(sv / static_cast<double>(n));
+    out.f.push_back(sf / static_cast<double>(n));
+  }
+  return out;
+}
+
+}  // namespace
+
+FitResult fit_stribeck(std::span<const double> velocity, std::span<const double> friction_force,
+                       const FitOptions& options, std::string_view source) {
+  validate(options, "fit");
+  Points pts = usable(velocity, friction_force, source);
+  // f = β1 sgn v + β3 v: the columns sgn v and v are proportional when every |v| is the same.
+  double vmax = 0.0, vmin = std::numeric_limits<double>::infinity();
+  for (double v : pts.v) {
+    vmax = std::max(vmax, std::fabs(v));
+    vmin = std::min(vmin, std::fabs(v));
+  }
+  if (vmax - vmin <= 1e-9 * vmax)
+    throw NotIdentifiable(fmt::format(
+        "{}: not identifiable: all {} points have the same speed |v| = {:.6g} m/s, so beta1 (Coulomb) and beta3 "
+        "(viscous) cannot be separated; log at least two distinct speeds (in each direction with --directional)",
+        source, pts.v.size(), vmax));
+  std::string binning;
+  const std::size_t n_points = pts.v.size();
+  if (n_points > static_cast<std::size_t>(options.max_points)) {
+    const std::size_t per_bin = (n_points + static_cast<std::size_t>(options.max_points) - 1) /
+                                static_cast<std::size_t>(options.max_points);
+    pts = binned(pts, per_bin);
+    binning = fmt::format("binned: {} points into {} bins of up to {} consecutive speeds, bin means fitted "
+                          "(fit.max_points = {}); ",
+                          n_points, pts.v.size(), per_bin, options.max_points);
+  }
+  // Scaled to |v|, |f| <= 1 so that the solver sees no overflow (values near 1e297 were fitted to 0).
+  double fmax = 0.0;
+  for (double f : pts.f) fmax = std::max(fmax, std::fabs(f));
+  const double sv = vmax, sf = fmax > 0.0 ? fmax : 1.0;
+  for (auto& v : pts.v) v /= sv;
+  for (auto& f : pts.f) f /= sf;
+  FitResult r = fit_unit(pts, options, sv, sf);
+  const std::array<double, 5> scale{sf, sf, sf / sv, 1.0, sv};
+  r.set = {r.set.beta1 * sf, r.set.beta2 * sf, r.set.beta3 * sf / sv, r.set.gamma, r.set.v_o * sv};
+  for (std::size_t i = 0; i < 5; ++i) {
+    r.std_error[i] *= scale[i];
+    for (std::size_t j = 0; j < 5; ++j)
+      r.covariance(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) *= scale[i] * scale[j];
+  }
+  r.residual_rms *= sf;
+  r.note = binning + r.note;
+  const bool finite = std::isfinite(r.set.beta1) && std::isfinite(r.set.beta3) && std::isfinite(r.std_error[0]) &&
+                      std::isfinite(r.std_error[2]) && std::isfinite(r.residual_rms) &&
+                      (!r.stribeck_identifiable || (std::isfinite(r.set.beta2) && std::isfinite(r.set.gamma) &&
+                                                    std::isfinite(r.set.v_o)));
+  if (!finite)
+    throw std::runtime_error(fmt::format(
+        "{}: the fit is not finite (beta1 = {:.3g}, beta3 = {:.3g}, their standard errors {:.3g}, {:.3g}): the data's "
+        "scales (|v| <= {:.3g} m/s, |f| <= {:.3g} N) are outside what a double can fit; rescale the columns "
+        "(--velocity-scale, --force-scale)",
+        source, r.set.beta1, r.set.beta3, r.std_error[0], r.std_error[2], sv, sf));
+  return r;
 }
 
 DirectionalFit fit_friction(std::span<const double> velocity, std::span<const double> friction_force,

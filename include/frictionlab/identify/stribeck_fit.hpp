@@ -18,6 +18,7 @@
 // why. Points with v = 0 are not used (sgn(0) carries no information about the curve).
 #include <array>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 
@@ -33,6 +34,7 @@ struct FitOptions {
   double max_relative_std = 0.5;    // [-]
   bool directional = false;         // fit v > 0 and v < 0 separately
   double max_condition = 1e12;      // of the scaled JᵀJ
+  int max_points = 5000;            // more points are binned (equal-count bins of consecutive speeds)
 
   template <class Self, class V>
   static void fields(Self& s, V& v) {
@@ -40,6 +42,7 @@ struct FitOptions {
     v("max_relative_std", s.max_relative_std, Range::positive(), "-", "largest relative std of gamma, v_o accepted");
     v("directional", s.directional, "fit each direction separately");
     v("max_condition", s.max_condition, Range::positive(), "-", "largest condition number of the scaled J^T J");
+    v("max_points", s.max_points, Range::closed(100, 1e9), "-", "points fitted one by one; more are binned");
   }
 };
 
@@ -56,8 +59,18 @@ struct FitResult {
   enum class Reason { kNone, kTooFewPoints, kOnBound, kSingular, kDropNotResolved, kUncertain } reason = Reason::kNone;
 };
 
+// The data are scaled to |v|, |f| <= 1 before the solver (and the results back), so any finite
+// scale fits. More than `max_points` points are binned first: equal-count bins of consecutive
+// speeds (never across v = 0), the bin means fitted, and `note` starts with "binned: ...";
+// standard errors then come from the bin means (close to the unbinned ones while the curve is
+// near-linear within a bin).
+//
 // Throws InvalidParameter naming `source` when fewer than 3 points with v != 0 remain, or a value
-// is not finite.
+// is not finite; NotIdentifiable when every |v| is the same (β1 and β3 cannot be separated);
+// std::runtime_error when the fitted values or their standard errors are not finite.
+struct NotIdentifiable : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 FitResult fit_stribeck(std::span<const double> velocity, std::span<const double> friction_force,
                        const FitOptions& options, std::string_view source = "data");
 
