@@ -2,7 +2,9 @@
 // Every public header of frictionlab (docs/architecture.md lists them by target). Including it in
 // one translation unit is a test that the headers fit together (tests/test_umbrella.cpp).
 #include "frictionlab/rt.hpp"
+#include "frictionlab/io/csv.hpp"
 #include "frictionlab/io/files.hpp"
+#include "frictionlab/io/process.hpp"
 #include "frictionlab/sim/integrator.hpp"
 #include "frictionlab/sim/loop.hpp"
 #include "frictionlab/sim/recorder.hpp"
