@@ -73,3 +73,20 @@ set_tests_properties(rt_headers_standalone PROPERTIES LABELS integration)
 # Hostile outputs (issue 10): the command line started from argument vectors with hostile paths.
 target_compile_definitions(test_hardening_io PRIVATE FRICTIONLAB_CLI="$<TARGET_FILE:frictionlab_cli>")
 add_dependencies(test_hardening_io frictionlab_cli)
+
+# A libFuzzer target for the CSV reader, with Debian's clang when it is installed (tests/fuzz/).
+find_program(FRICTIONLAB_CLANGXX NAMES clang++-14 clang++)
+if(FRICTIONLAB_CLANGXX)
+  find_program(FRICTIONLAB_CCACHE ccache)
+  set(fuzz_csv ${CMAKE_CURRENT_BINARY_DIR}/fuzz_csv)
+  add_custom_command(OUTPUT ${fuzz_csv}
+    COMMAND ${FRICTIONLAB_CCACHE} ${FRICTIONLAB_CLANGXX} -std=c++20 -g -O1 -fsanitize=fuzzer,address,undefined
+            -fno-sanitize-recover=undefined -I${PROJECT_SOURCE_DIR}/include
+            ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_csv.cpp ${PROJECT_SOURCE_DIR}/src/io/csv.cpp -o ${fuzz_csv}
+    DEPENDS fuzz/fuzz_csv.cpp ${PROJECT_SOURCE_DIR}/src/io/csv.cpp ${PROJECT_SOURCE_DIR}/include/frictionlab/io/csv.hpp
+    COMMENT "libFuzzer target fuzz_csv (clang)")
+  add_custom_target(fuzz_csv_target ALL DEPENDS ${fuzz_csv})
+  add_test(NAME fuzz_csv COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run.sh ${fuzz_csv}
+           ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/csv_corpus ${CMAKE_CURRENT_BINARY_DIR}/fuzz_csv_new 20000)
+  set_tests_properties(fuzz_csv PROPERTIES LABELS fuzz TIMEOUT 120)
+endif()

@@ -101,6 +101,12 @@ TEST(HardeningCsv, Rfc4180Records) {
     EXPECT_LT(std::string(e.what()).size(), 200u) << std::string(e.what()).substr(0, 300);
   }
   EXPECT_THROW(parse(std::string(10000, ',') + "\n"), CsvError);
+  // Found by the fuzzer: doubled quotes skipped the field limit.
+  std::string quotes = "\"";
+  for (int i = 0; i < 300; ++i) quotes += "\"\"";
+  CsvLimits small;
+  small.max_field_bytes = 256;
+  EXPECT_THROW(parse(quotes + "\"\n", small), CsvError);
 }
 
 TEST(HardeningCsv, PrintableEscapesAndTruncates) {

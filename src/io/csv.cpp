@@ -67,6 +67,9 @@ bool CsvReader::next(std::vector<std::string>& fields) {
     if (c == '"') {
       const int open_line = line_;
       for (;;) {
+        if (field.size() > limits_.max_field_bytes)  // checked on every path, the "" escape included
+          throw CsvError(open_line, "line " + std::to_string(open_line) + ": a field longer than " +
+                                        std::to_string(limits_.max_field_bytes) + " bytes");
         c = get();
         if (c == eof)
           throw CsvError(open_line, "line " + std::to_string(open_line) + ": a quoted field is never closed");
@@ -85,9 +88,6 @@ bool CsvReader::next(std::vector<std::string>& fields) {
         } else {
           field += static_cast<char>(c);
         }
-        if (field.size() > limits_.max_field_bytes)
-          throw CsvError(open_line, "line " + std::to_string(open_line) + ": a field longer than " +
-                                        std::to_string(limits_.max_field_bytes) + " bytes");
       }
       c = get();
       while (c == ' ' || c == '\t') c = get();
