@@ -16,6 +16,7 @@ packages=(
   gnuplot-nox            # PNG and SVG figures
   python3-numpy python3-scipy  # the scipy peer baseline in bench/
   time                   # GNU /usr/bin/time: wall time and peak memory in scripts/performance.py
+  clang                  # libFuzzer target of the CSV reader (tests/fuzz/; skipped without it)
 )
 missing=()
 for p in "${packages[@]}"; do
