@@ -322,6 +322,10 @@ TEST(HardeningIo, InterruptedWriteRemovesItsTemporary) {
       EXPECT_NE(std::string(e.what()).find("interrupted (SIGTERM) while writing"), std::string::npos) << e.what();
     }
   }
+  clear_interrupt();
+  EXPECT_FALSE(interrupted());
+  write_file_atomic(dir / "b.txt", "data");  // writes again once the interruption was handled
+  EXPECT_EQ(slurp(dir / "b.txt"), "data");
   EXPECT_FALSE(fs::exists(dir / "a.txt"));
   EXPECT_TRUE(temporaries(dir).empty());
   fs::remove_all(dir);
@@ -370,6 +374,14 @@ TEST(HardeningIo, OutIsLockedAndCheckedBeforeRunning) {
     EXPECT_EQ(q.status, 2) << q.err;
     EXPECT_NE(q.err.find("another frictionlab run is writing"), std::string::npos) << q.err;
   }
+  // A symlink where the trace goes: refused before simulating, the link left alone.
+  fs::create_directories(dir / "linked");
+  fs::create_symlink(dir / "file", dir / "linked/trace.csv");
+  const auto l = cli({{"run", "mass_lugre_pid", "--set", kShort, "--out", "linked"}, dir});
+  EXPECT_EQ(l.status, 2) << l.err;
+  EXPECT_NE(l.err.find("refusing to replace 'linked/trace.csv': it is a symbolic link"), std::string::npos) << l.err;
+  EXPECT_EQ(l.err.find("running"), std::string::npos) << l.err;
+  EXPECT_TRUE(fs::is_symlink(dir / "linked/trace.csv"));
   std::ofstream(dir / "file") << "x";
   for (const std::string& o : {std::string("file/sub"), std::string("file"), std::string()}) {
     const auto r = cli({{"run", "mass_lugre_pid", "--set", "loop.duration=100", "--out", o}, dir});
@@ -440,6 +452,6 @@ TEST(HardeningIo, IdentifyFileNameNotInjectedIntoYaml) {
   const std::string y = slurp(dir / "f.yaml");
   EXPECT_EQ(y.find("\nfriction: {model: none}"), std::string::npos) << y;
   EXPECT_NE(y.find("log\\x0afriction: {model: none}\\x0a.csv"), std::string::npos) << y;
-  EXPECT_NE(r.out.find("skipped 1 comment line (not data); 1 rows at velocity 0 not used"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("skipped 1 comment line (not data); 1 row at velocity 0 not used"), std::string::npos) << r.out;
   fs::remove_all(dir);
 }

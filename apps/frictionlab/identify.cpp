@@ -51,7 +51,9 @@ Command add_identify(CLI::App& app) {
             if (tty) std::cerr << "\rread " << pts.rows << " rows; fitting...\n" << std::flush;
             const auto fit = identify::fit_friction(pts.velocity, pts.force, a->fit, a->file);
             std::cout << fmt::format("Eq. 4 fit of {} ({} rows; {}", printable(a->file, 200), pts.rows, pts.skipped);
-            if (at_rest) std::cout << fmt::format("; {} rows at velocity 0 not used: sgn(0) says nothing about the curve", at_rest);
+            if (at_rest)
+              std::cout << fmt::format("; {} row{} at velocity 0 not used: sgn(0) says nothing about the curve", at_rest,
+                                       at_rest == 1 ? "" : "s");
             std::cout << ")\n" << identify::summary_text(fit);
             const std::filesystem::path yaml(a->yaml);
             if (yaml.has_parent_path()) std::filesystem::create_directories(yaml.parent_path());

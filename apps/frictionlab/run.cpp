@@ -36,6 +36,7 @@ int run_scenario(const RunArgs& a) {
   const fs::path out(a.out);
   check_output_dir(out);  // before a long simulation, not after it
   const OutputLock lock(out);
+  for (const char* f : {"trace.csv", "summary.json", "manifest.json"}) check_replaceable(out / f);  // refused now, not later
   if (!a.quiet) std::cerr << fmt::format("running {} ({})\n", s.source, s.kind);
   scenario::Outcome o = scenario::run(s);
   remove_manifest(out);  // the folder holds no consistent set until this run's manifest is written

@@ -149,6 +149,7 @@ void install_interrupt_handlers() {
 
 bool interrupted() { return g_signal != 0; }
 int interrupt_signal() { return g_signal; }
+void clear_interrupt() { g_signal = 0; }
 
 void throw_if_interrupted(std::string_view what) {
   if (g_signal == 0) return;

@@ -70,6 +70,7 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view conte
 void install_interrupt_handlers();
 bool interrupted();                 // a signal arrived inside a WriteScope
 int interrupt_signal();             // which one (0 when none)
+void clear_interrupt();             // forget it (a program that handled it, and tests)
 void throw_if_interrupted(std::string_view what);  // throws Interrupted("interrupted (SIGINT) while ...")
 class WriteScope {
  public:
