@@ -20,8 +20,10 @@ std::string format_number(double x) {
 std::string Range::describe() const {
   const bool lo = std::isfinite(min);
   const bool hi = std::isfinite(max);
-  if (!lo && !hi) return "any number";
-  if (lo && !hi) return std::string(min_open ? ">" : ">=") + " " + format_number(min);
+  const bool no_limit = allow_unlimited && !hi;
+  const std::string tail = no_limit ? ", or .inf for no limit" : "";
+  if (!lo && !hi) return no_limit ? "any number, or .inf for no limit" : "any finite number";
+  if (lo && !hi) return std::string(min_open ? ">" : ">=") + " " + format_number(min) + tail;
   if (!lo && hi) return std::string(max_open ? "<" : "<=") + " " + format_number(max);
   return std::string("in ") + (min_open ? "(" : "[") + format_number(min) + ", " + format_number(max) +
          (max_open ? ")" : "]");

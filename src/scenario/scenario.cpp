@@ -42,16 +42,29 @@ void add_kind(KindEntry entry) {
   kinds_registered().push_back(std::move(entry));
 }
 
+namespace {
+// The enclosing path: "a.b[2]" -> "a.b" -> "a" -> "" (false when there is none).
+bool strip_last(std::string& p) {
+  const auto cut = p.find_last_of(".[");
+  if (cut == std::string::npos) return false;
+  p.resize(cut);
+  return true;
+}
+}  // namespace
+
 std::string Origins::where(std::string_view path) const {
-  // The value itself, or the closest enclosing mapping that has a known origin.
+  // A --set replaces everything below its path, so the closest enclosing override wins over any
+  // line (the lines of a --set value are lines of the value's own text); otherwise the value's
+  // own line, or the closest enclosing mapping's.
   std::string p(path);
-  while (true) {
+  do {
     if (auto it = overridden.find(p); it != overridden.end()) return it->second;
+  } while (strip_last(p));
+  p = path;
+  do {
     if (auto it = lines.find(p); it != lines.end()) return fmt::format("{}:{}", source, it->second);
-    const auto dot = p.rfind('.');
-    if (dot == std::string::npos) return source;
-    p.resize(dot);
-  }
+  } while (strip_last(p));
+  return source;
 }
 
 void fail_at(const Origins& o, const std::string& path, const std::string& message) {
@@ -66,25 +79,56 @@ void record_line(const YAML::Node& n, Origins& o, const std::string& path) {
   if (n.Mark().line >= 0) o.lines[path] = n.Mark().line + 1;
 }
 
+std::string shown(std::string_view text) {
+  constexpr std::size_t kMax = 80;
+  if (text.size() <= kMax) return std::string(text);
+  return fmt::format("{}... ({} bytes in all)", text.substr(0, kMax), text.size());
+}
+
 namespace {
 std::string scalar_text(const YAML::Node& n) {
-  if (n.IsScalar()) return "'" + n.Scalar() + "'";
+  if (n.IsScalar()) return "'" + shown(n.Scalar()) + "'";
   if (n.IsSequence()) return "a list";
   if (n.IsMap()) return "a mapping";
   return "nothing";
+}
+
+std::string lowercase(std::string_view s) {
+  std::string out(s);
+  for (char& c : out)
+    if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
+  return out;
 }
 }  // namespace
 
 double parse_double(const YAML::Node& n, const Origins& o, const std::string& path) {
   if (!n.IsScalar()) fail_at(o, path, fmt::format("must be a number, got {}", scalar_text(n)));
   const std::string& s = n.Scalar();
-  if (s == ".inf" || s == "inf" || s == "+inf" || s == "+.inf") return std::numeric_limits<double>::infinity();
-  if (s == "-.inf" || s == "-inf") return -std::numeric_limits<double>::infinity();
+  // Every spelling of infinity and NaN alike (YAML's .inf/.Inf/.INF/.nan, C's inf/infinity/nan,
+  // any case, optional sign): infinity is parsed and left to the field's range (which refuses it
+  // unless the field documents "no limit"); NaN is never a value.
+  {
+    std::string_view body(s);
+    bool negative = false;
+    if (!body.empty() && (body.front() == '+' || body.front() == '-')) {
+      negative = body.front() == '-';
+      body.remove_prefix(1);
+    }
+    if (!body.empty() && body.front() == '.') body.remove_prefix(1);
+    const std::string word = lowercase(body);
+    if (word == "inf" || word == "infinity")
+      return negative ? -std::numeric_limits<double>::infinity() : std::numeric_limits<double>::infinity();
+    if (word == "nan") fail_at(o, path, fmt::format("must be a number, got '{}' (not-a-number is never a value)", s));
+  }
   char* end = nullptr;
   errno = 0;
   const double v = std::strtod(s.c_str(), &end);
-  if (s.empty() || end != s.c_str() + s.size() || errno == ERANGE || std::isnan(v))
-    fail_at(o, path, fmt::format("must be a number, got '{}'", s));
+  if (s.empty() || end != s.c_str() + s.size() || std::isnan(v))
+    fail_at(o, path, fmt::format("must be a number, got {}", scalar_text(n)));
+  // ERANGE is also set on underflow: a subnormal (or one that rounds to 0) is a number; only an
+  // overflow (beyond ±1.8e308) is refused.
+  if (errno == ERANGE && std::isinf(v))
+    fail_at(o, path, fmt::format("must be a finite number, got {} (beyond the range of a double)", scalar_text(n)));
   return v;
 }
 
@@ -95,8 +139,22 @@ long long parse_integer(const YAML::Node& n, const Origins& o, const std::string
   errno = 0;
   const long long v = std::strtoll(s.c_str(), &end, 10);
   if (s.empty() || end != s.c_str() + s.size() || errno == ERANGE)
-    fail_at(o, path, fmt::format("must be an integer, got '{}'", s));
+    fail_at(o, path, fmt::format("must be an integer, got {}", scalar_text(n)));
   return v;
+}
+
+std::uint64_t parse_unsigned(const YAML::Node& n, const Origins& o, const std::string& path) {
+  if (!n.IsScalar()) fail_at(o, path, fmt::format("must be an integer in [0, 2^64-1], got {}", scalar_text(n)));
+  const std::string& s = n.Scalar();
+  // strtoull accepts a sign (and wraps a negative value): only digits, optionally '+', here.
+  const std::size_t first = !s.empty() && s.front() == '+' ? 1 : 0;
+  const bool digits = s.size() > first && s.find_first_not_of("0123456789", first) == std::string::npos;
+  char* end = nullptr;
+  errno = 0;
+  const unsigned long long v = digits ? std::strtoull(s.c_str(), &end, 10) : 0;
+  if (!digits || end != s.c_str() + s.size() || errno == ERANGE)
+    fail_at(o, path, fmt::format("must be an integer in [0, 2^64-1], got {}", scalar_text(n)));
+  return static_cast<std::uint64_t>(v);
 }
 
 bool parse_bool(const YAML::Node& n, const Origins& o, const std::string& path) {
@@ -126,51 +184,78 @@ void check_known_keys(const YAML::Node& map, const std::set<std::string, std::le
     if (auto ov = o.overridden.find(full); ov != o.overridden.end()) where = ov->second;
     else if (it->first.Mark().line >= 0) where = fmt::format("{}:{}", o.source, it->first.Mark().line + 1);
     else where = o.where(path);
-    throw InvalidParameter(fmt::format("{}: unknown key '{}' in {} (allowed: {})", where, key,
+    throw InvalidParameter(fmt::format("{}: unknown key '{}' in {} (allowed: {})", where, shown(key),
                                        path.empty() ? "the scenario" : path, allowed));
   }
 }
 
 namespace {
 
-// Applies "a.b.c=value" to the document, creating intermediate mappings as needed.
+// Refuses a mapping that names a key twice (YAML says keys are unique; yaml-cpp keeps both and
+// lookups see the first), anywhere in the tree.
+void check_unique_keys(const YAML::Node& n, const std::string& where_prefix, const std::string& path) {
+  if (n.IsSequence()) {
+    for (std::size_t i = 0; i < n.size(); ++i) check_unique_keys(n[i], where_prefix, fmt::format("{}[{}]", path, i));
+    return;
+  }
+  if (!n.IsMap()) return;
+  std::map<std::string, int, std::less<>> seen;  // key -> 1-based line
+  for (auto it = n.begin(); it != n.end(); ++it) {
+    const std::string key = it->first.IsScalar() ? it->first.Scalar() : std::string("<non-scalar key>");
+    const int line = it->first.Mark().line + 1;
+    if (auto [pos, fresh] = seen.emplace(key, line); !fresh)
+      throw InvalidParameter(fmt::format("{}{}: duplicate key '{}' in {} (first given at line {})", where_prefix,
+                                         line, shown(key), path.empty() ? "the scenario" : path, pos->second));
+    check_unique_keys(it->second, where_prefix, join_path(path, key));
+  }
+}
+
+// Applies "a.b.c=value" to the document, creating intermediate mappings as needed; every path
+// the override creates or replaces is blamed on it.
 void apply_override(YAML::Node& doc, const std::string& spec, Origins& o) {
+  const std::string label = "--set " + shown(spec);
   const auto eq = spec.find('=');
-  if (eq == std::string::npos || eq == 0)
-    throw InvalidParameter(fmt::format("--set {}: expected key.path=value", spec));
+  if (eq == std::string::npos || eq == 0) throw InvalidParameter(fmt::format("{}: expected key.path=value", label));
   const std::string path = spec.substr(0, eq);
   const std::string value = spec.substr(eq + 1);
+  if (path.front() == '.' || path.back() == '.' || path.find("..") != std::string::npos)
+    throw InvalidParameter(fmt::format("{}: empty key in '{}' (a path is name.name...)", label, shown(path)));
   std::vector<std::string> keys;
   std::stringstream ss(path);
-  for (std::string k; std::getline(ss, k, '.');) {
-    if (k.empty()) throw InvalidParameter(fmt::format("--set {}: empty key in '{}'", spec, path));
-    keys.push_back(k);
-  }
+  for (std::string k; std::getline(ss, k, '.');) keys.push_back(k);
   YAML::Node value_node;
   try {
     value_node = YAML::Load(value);
   } catch (const YAML::Exception& e) {
-    throw InvalidParameter(fmt::format("--set {}: value is not valid YAML: {}", spec, e.msg));
+    throw InvalidParameter(fmt::format("{}: value is not valid YAML: {}", label, e.msg));
   }
+  if (!value_node.IsDefined() || value_node.IsNull())
+    throw InvalidParameter(fmt::format(
+        "{}: no value (empty, ~ or null); give one, or leave {} out to keep the file's value or the default", label,
+        shown(path)));
+  check_unique_keys(value_node, label + " line ", path);
   std::vector<YAML::Node> chain{doc};
+  std::string prefix;
   for (std::size_t i = 0; i + 1 < keys.size(); ++i) {
     YAML::Node parent = chain.back();
     YAML::Node child = parent[keys[i]];
+    prefix = join_path(prefix, keys[i]);
     if (!child.IsDefined() || child.IsNull()) {
       parent[keys[i]] = YAML::Node(YAML::NodeType::Map);
       child = parent[keys[i]];
+      o.overridden[prefix] = label;  // created by this override
     } else if (!child.IsMap()) {
-      throw InvalidParameter(fmt::format("--set {}: '{}' is a value, not a mapping of fields", spec,
-                                         fmt::join(keys.begin(), keys.begin() + static_cast<long>(i) + 1, ".")));
+      throw InvalidParameter(fmt::format("{}: '{}' is a value, not a mapping of fields", label, shown(prefix)));
     }
     chain.push_back(child);
   }
   chain.back()[keys.back()] = value_node;
-  o.overridden[path] = "--set " + spec;
+  o.overridden[path] = label;
 }
 
 Scenario load_document(YAML::Node doc, Origins origins, const std::vector<std::string>& overrides) {
   if (!doc.IsMap()) throw InvalidParameter(fmt::format("{}: a scenario must be a mapping with a 'kind' key", origins.source));
+  check_unique_keys(doc, origins.source + ":", "");
   for (const auto& spec : overrides) apply_override(doc, spec, origins);
   const YAML::Node& cdoc = doc;
   const YAML::Node kind_node = cdoc["kind"];
@@ -181,7 +266,7 @@ Scenario load_document(YAML::Node doc, Origins origins, const std::vector<std::s
   const KindEntry* e = find_kind(kind);
   if (!e)
     throw InvalidParameter(
-        fmt::format("{}: kind must be one of {}, got '{}'", origins.where("kind"), kind_names(), kind));
+        fmt::format("{}: kind must be one of {}, got '{}'", origins.where("kind"), kind_names(), shown(kind)));
   auto [params, run] = e->load(doc, origins);
   Scenario s;
   s.source = origins.source;
@@ -197,6 +282,9 @@ Scenario load_document(YAML::Node doc, Origins origins, const std::vector<std::s
 }  // namespace detail
 
 Scenario load_text(const std::string& text, const std::string& source, const std::vector<std::string>& overrides) {
+  if (text.size() > kMaxScenarioBytes)
+    throw InvalidParameter(fmt::format("{}: {} bytes is more than a scenario file may hold ({} bytes)", source,
+                                       text.size(), kMaxScenarioBytes));
   detail::Origins origins;
   origins.source = source;
   YAML::Node doc;
@@ -232,6 +320,11 @@ const std::string* builtin_text(const std::string& name) {
 
 Scenario load(const std::string& path_or_builtin, const std::vector<std::string>& overrides) {
   if (std::filesystem::is_regular_file(path_or_builtin)) {
+    std::error_code ec;
+    const auto size = std::filesystem::file_size(path_or_builtin, ec);
+    if (!ec && size > kMaxScenarioBytes)
+      throw InvalidParameter(fmt::format("{}: {} bytes is more than a scenario file may hold ({} bytes)",
+                                         path_or_builtin, size, kMaxScenarioBytes));
     std::ifstream in(path_or_builtin);
     std::stringstream ss;
     ss << in.rdbuf();

@@ -1,5 +1,7 @@
 #include "frictionlab/sim/recorder.hpp"
 
+#include <cmath>
+
 #include <fmt/format.h>
 
 #include "frictionlab/core/error.hpp"
@@ -53,7 +55,9 @@ void Recorder::write_csv(const std::string& path) const {
   for (std::size_t r = 0; r < rows(); ++r) {
     for (std::size_t c = 0; c < names_.size(); ++c) {
       if (c) out += ',';
-      fmt::format_to(std::back_inserter(out), "{}", data_[c][r]);
+      // A non-finite value is written as an empty cell, never as "nan"/"inf" (simulate() stops a
+      // run before recording one; this keeps any other producer's file free of them too).
+      if (std::isfinite(data_[c][r])) fmt::format_to(std::back_inserter(out), "{}", data_[c][r]);
     }
     out += '\n';
   }

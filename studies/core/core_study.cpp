@@ -9,6 +9,10 @@
 // Fc = 1 N, Fs = 1.5 N, vs = 0.001 m/s, on a 1 kg mass.
 #include <cmath>
 #include <numbers>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "frictionlab/control/pid.hpp"
 #include "frictionlab/control/sampled_controller.hpp"
@@ -107,21 +111,52 @@ std::vector<double> tracking_error(const sim::Recorder& tr) {
   return difference(tr.column(Ctrl::kReference), tr.column(kPosition));
 }
 
+// The metrics, accumulated online at every control period (independent of loop.record_period).
+class OnlineMetrics {
+ public:
+  void operator()(const std::vector<std::string>& names, std::span<const double> row) {
+    if (!resolved_) {
+      const auto at = [&](std::string_view name) { return column_index(names, name); };
+      i_t_ = at(sim::kTime.name);
+      i_q_ = at(kPosition);
+      i_r_ = at(Ctrl::kReference.name);
+      i_v_ = at(kVelocity);
+      i_e_ = at(Ctrl::kError.name);
+      i_u_ = at(kInput);
+      i_f_ = at(kFriction);
+      resolved_ = true;
+    }
+    error_.add(row[i_r_] - row[i_q_]);
+    measured_.add(row[i_e_]);
+    input_.add(row[i_t_], std::fabs(row[i_u_] * row[i_v_]));
+    friction_.add(row[i_t_], std::fabs(row[i_f_] * row[i_v_]));
+  }
+  void set(scenario::Outcome& o) const {
+    o.metrics.set(metric::rms_error, error_.rms());
+    o.metrics.set(metric::max_abs_error, error_.max_abs());
+    o.metrics.set(metric::rms_measured_error, measured_.rms());
+    o.metrics.set(metric::mechanical_energy, input_.value());
+    o.metrics.set(metric::friction_dissipation, friction_.value());
+  }
+
+ private:
+  bool resolved_ = false;
+  std::size_t i_t_ = 0, i_q_ = 0, i_r_ = 0, i_v_ = 0, i_e_ = 0, i_u_ = 0, i_f_ = 0;
+  metrics::Accumulator error_, measured_;
+  metrics::Integral input_, friction_;
+};
+
 scenario::Outcome run_mass_pid(const MassPidConfig& c, const scenario::RunOptions&) {
   scenario::Outcome o;
   const plant::Inertia plant(c.plant);
   MassPidController ctrl(c);
-  o.run = sim::simulate(plant, ctrl, c.loop, &o.trace);
+  OnlineMetrics online;
+  o.run = sim::simulate(plant, ctrl, c.loop, &o.trace, online);
+  online.set(o);
   const auto& t = o.trace.column(sim::kTime);
   const auto& q = o.trace.column(kPosition);
   const auto& r = o.trace.column(Ctrl::kReference);
-  const auto& v = o.trace.column(kVelocity);
   const std::vector<double> err = tracking_error(o.trace);
-  o.metrics.set(metric::rms_error, metrics::rms(err));
-  o.metrics.set(metric::max_abs_error, metrics::max_abs(err));
-  o.metrics.set(metric::rms_measured_error, metrics::rms(o.trace.column(Ctrl::kError)));
-  o.metrics.set(metric::mechanical_energy, metrics::mechanical_energy(t, o.trace.column(kInput), v));
-  o.metrics.set(metric::friction_dissipation, metrics::mechanical_energy(t, o.trace.column(kFriction), v));
   report::Figure f;
   f.title = "Mass with LuGre friction under PID";
   f.panels.push_back({"Position", "t [s]", "[m]", {{"reference", t, r}, {"position", t, q}}});

@@ -1,6 +1,11 @@
 // Scenario kind `feeddrive` (seed 000 Sec. III-IV): the biaxial feed drive on a planar path under
 // SMC or ASMC with the Eq. 4 compensator and the disturbance observer, and its metrics.
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <span>
+#include <stdexcept>
+#include <string_view>
 #include <limits>
 #include <string>
 #include <utility>
@@ -59,6 +64,13 @@ struct FeedDriveConfig {
     v("loop", s.loop, "simulation loop");
     v("metrics_from", s.metrics_from, Range::nonnegative(), "s", "start of the metrics window");
   }
+  // A metrics window that starts after the run ends would make every metric empty.
+  template <class R>
+  void relations(R& r) const {
+    if (!(metrics_from < loop.duration))
+      r.require(false, "metrics_from",
+                "must be < loop.duration (" + format_number(loop.duration) + " s), got " + format_number(metrics_from) + " s");
+  }
 };
 
 // Contour error per recorded sample: Eq. 21 for an arc, else the exact distance to the path.
@@ -71,13 +83,112 @@ std::vector<double> contour_error(const path::PathParams& p, const std::vector<d
   return e;
 }
 
-// RMS of the sample-to-sample change of a signal: a chattering control switches by ~2 Q m each
-// sample, a smooth one changes little.
-double rms_increment(const std::vector<double>& x) {
-  std::vector<double> d;
-  for (std::size_t i = 1; i < x.size(); ++i) d.push_back(x[i] - x[i - 1]);
-  return metrics::rms(d);
+// The same for one sample.
+double contour_error_at(const path::PathParams& p, double t, double x, double y) {
+  if (p.kind == path::Kind::kArc) return std::fabs(p.radius - std::hypot(x - p.center_x, y - p.center_y));
+  return std::fabs(contour::nearest_point(p, contour::Vec2(x, y), t, 1.0).distance);
 }
+
+// The metrics over [metrics_from, duration], accumulated online at every control period
+// (independent of loop.record_period).
+class OnlineMetrics {
+ public:
+  explicit OnlineMetrics(const FeedDriveConfig& c) : c_(c), w_{c.metrics_from, c.loop.duration} {}
+
+  void operator()(const std::vector<std::string>& names, std::span<const double> row) {
+    if (!resolved_) resolve(names);
+    const double t = row[i_[kT]];
+    if (!w_.contains(t)) return;
+    ++samples_;
+    const double qx = row[i_[kQx]], qy = row[i_[kQy]];
+    ec_.add(contour_error_at(c_.reference, t, qx, qy));
+    ec_true_.add(contour_error_at(c_.reference, t, row[i_[kTrueQx]], row[i_[kTrueQy]]));
+    track_x_.add(qx - row[i_[kRx]]);
+    track_y_.add(qy - row[i_[kRy]]);
+    const double fx = row[i_[kFx]], fy = row[i_[kFy]], vx = row[i_[kVx]], vy = row[i_[kVy]];
+    dist_x_.add(t, std::fabs(vx));
+    dist_y_.add(t, std::fabs(vy));
+    energy_x_.add(t, std::fabs(fx * vx));
+    energy_y_.add(t, std::fabs(fy * vy));
+    const auto electrical = [](const AxisMotor& m, double f, double v) {
+      const double current = f / m.force_constant;
+      return std::max(0.0, f * v + m.resistance * current * current);
+    };
+    elec_x_.add(t, electrical(c_.motor_x, fx, vx));
+    elec_y_.add(t, electrical(c_.motor_y, fy, vy));
+    fx_.add(fx);
+    fy_.add(fy);
+    const double fcx = row[i_[kFcx]], fcy = row[i_[kFcy]];
+    fcx_.add(fcx);
+    fcy_.add(fcy);
+    if (samples_ > 1) {
+      chatter_x_.add(fcx - prev_fcx_);
+      chatter_y_.add(fcy - prev_fcy_);
+    }
+    prev_fcx_ = fcx;
+    prev_fcy_ = fcy;
+    gain_t_ = row[i_[kKt]];
+    gain_n_ = row[i_[kKn]];
+    // Estimate quality along the run: e_nm and e_nr against the signed exact contour error.
+    const double exact = contour::nearest_point(c_.reference, contour::Vec2(qx, qy), t, 1.0).distance;
+    est_err_.add(row[i_[kEnm]] - exact);
+    eq8_err_.add(row[i_[kEnr]] - exact);
+  }
+
+  std::size_t samples() const noexcept { return samples_; }
+
+  void set(scenario::Outcome& o) const {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    const double dx = dist_x_.value(), dy = dist_y_.value(), ex = energy_x_.value(), ey = energy_y_.value();
+    const std::pair<metrics::Metric, double> values[] = {
+        {m::contour_error_mean, 1e6 * ec_.mean_abs()},
+        {m::contour_error_max, 1e6 * ec_.max_abs()},
+        {m::contour_error_rms, 1e6 * ec_.rms()},
+        {m::true_contour_error_mean, 1e6 * ec_true_.mean_abs()},
+        {m::true_contour_error_max, 1e6 * ec_true_.max_abs()},
+        {m::tracking_error_max_x, 1e6 * track_x_.max_abs()},
+        {m::tracking_error_max_y, 1e6 * track_y_.max_abs()},
+        {m::energy_x, ex},
+        {m::energy_y, ey},
+        {m::distance_x, 1e3 * dx},
+        {m::distance_y, 1e3 * dy},
+        {m::electrical_energy_x, c_.motor_x.resistance > 0.0 ? elec_x_.value() : nan},
+        {m::electrical_energy_y, c_.motor_y.resistance > 0.0 ? elec_y_.value() : nan},
+        {m::energy_per_mm_x, ex / (1e3 * dx)},
+        {m::energy_per_mm_y, ey / (1e3 * dy)},
+        {m::control_std_x, fx_.std_dev()},
+        {m::control_std_y, fy_.std_dev()},
+        {m::control_std_fc_x, fcx_.std_dev()},
+        {m::control_std_fc_y, fcy_.std_dev()},
+        {m::control_chatter_x, chatter_x_.rms()},
+        {m::control_chatter_y, chatter_y_.rms()},
+        {m::gain_final_t, gain_t_},
+        {m::gain_final_n, gain_n_},
+        {m::estimate_error_max, 1e6 * est_err_.max_abs()},
+        {m::eq8_error_max, 1e6 * eq8_err_.max_abs()},
+    };
+    for (const auto& [metric, value] : values) o.metrics.set(metric, value);
+  }
+
+ private:
+  enum Column { kT, kQx, kQy, kTrueQx, kTrueQy, kRx, kRy, kFx, kFy, kVx, kVy, kFcx, kFcy, kKt, kKn, kEnm, kEnr, kCount };
+  void resolve(const std::vector<std::string>& names) {
+    static constexpr std::array<std::string_view, kCount> wanted{
+        "t", "measured_q_x", "measured_q_y", "q_x", "q_y", "r_x", "r_y", "f_x", "f_y",
+        "v_x", "v_y", "f_c_x", "f_c_y", "K_c_t", "K_c_n", "e_nm", "e_nr"};
+    for (std::size_t k = 0; k < wanted.size(); ++k) i_[k] = column_index(names, wanted[k]);
+    resolved_ = true;
+  }
+  const FeedDriveConfig& c_;
+  metrics::Window w_;
+  bool resolved_ = false;
+  std::array<std::size_t, kCount> i_{};
+  std::size_t samples_ = 0;
+  metrics::Accumulator ec_, ec_true_, track_x_, track_y_, fx_, fy_, fcx_, fcy_, chatter_x_, chatter_y_, est_err_,
+      eq8_err_;
+  metrics::Integral dist_x_, dist_y_, energy_x_, energy_y_, elec_x_, elec_y_;
+  double prev_fcx_ = 0.0, prev_fcy_ = 0.0, gain_t_ = 0.0, gain_n_ = 0.0;
+};
 
 scenario::Outcome run_feeddrive(const FeedDriveConfig& cfg, const scenario::RunOptions&) {
   FeedDriveConfig c = cfg;
@@ -89,61 +200,19 @@ scenario::Outcome run_feeddrive(const FeedDriveConfig& cfg, const scenario::RunO
   scenario::Outcome o;
   const plant::FeedDrive plant(c.plant);
   control::FeedDriveController ctrl(c.controller, c.reference);
-  o.run = sim::simulate(plant, ctrl, c.loop, &o.trace);
-  if (!o.run.ok || o.trace.rows() < 2) return o;
+  OnlineMetrics online(c);
+  o.run = sim::simulate(plant, ctrl, c.loop, &o.trace, online);
+  if (!o.run.ok || online.samples() < 2) return o;
+  online.set(o);
 
+  // Figures from the recorded rows.
   const auto& t_all = o.trace.column("t");
   const metrics::Window w{c.metrics_from, c.loop.duration};
   const auto win = [&](const std::string& name) { return metrics::in_window(t_all, o.trace.column(name), w); };
   const auto t = win("t");
   const auto qx = win("measured_q_x"), qy = win("measured_q_y");
   const auto ec = contour_error(c.reference, t, qx, qy);
-  const auto ec_true = contour_error(c.reference, t, win("q_x"), win("q_y"));
-  const auto fx = win("f_x"), fy = win("f_y"), vx = win("v_x"), vy = win("v_y");
-  const double dist_x = metrics::distance(t, vx), dist_y = metrics::distance(t, vy);
-  const double ex = metrics::mechanical_energy(t, fx, vx), ey = metrics::mechanical_energy(t, fy, vy);
-  const auto electrical = [&](const AxisMotor& m, const std::vector<double>& f, const std::vector<double>& v) {
-    return m.resistance > 0.0 ? metrics::electrical_energy(t, f, v, {m.force_constant, m.resistance})
-                              : std::numeric_limits<double>::quiet_NaN();
-  };
-  // Estimate quality along the run: e_nm and e_nr against the signed exact contour error.
-  std::vector<double> est_err, eq8_err;
-  {
-    const auto enm = win("e_nm"), enr = win("e_nr");
-    for (std::size_t i = 0; i < t.size(); ++i) {
-      const double exact = contour::nearest_point(c.reference, contour::Vec2(qx[i], qy[i]), t[i], 1.0).distance;
-      est_err.push_back(enm[i] - exact);
-      eq8_err.push_back(enr[i] - exact);
-    }
-  }
-  const std::pair<metrics::Metric, double> values[] = {
-      {m::contour_error_mean, 1e6 * metrics::mean_abs(ec)},
-      {m::contour_error_max, 1e6 * metrics::max_abs(ec)},
-      {m::contour_error_rms, 1e6 * metrics::rms(ec)},
-      {m::true_contour_error_mean, 1e6 * metrics::mean_abs(ec_true)},
-      {m::true_contour_error_max, 1e6 * metrics::max_abs(ec_true)},
-      {m::tracking_error_max_x, 1e6 * metrics::max_abs(difference(qx, win("r_x")))},
-      {m::tracking_error_max_y, 1e6 * metrics::max_abs(difference(qy, win("r_y")))},
-      {m::energy_x, ex},
-      {m::energy_y, ey},
-      {m::distance_x, 1e3 * dist_x},
-      {m::distance_y, 1e3 * dist_y},
-      {m::electrical_energy_x, electrical(c.motor_x, fx, vx)},
-      {m::electrical_energy_y, electrical(c.motor_y, fy, vy)},
-      {m::energy_per_mm_x, ex / (1e3 * dist_x)},
-      {m::energy_per_mm_y, ey / (1e3 * dist_y)},
-      {m::control_std_x, metrics::std_dev(fx)},
-      {m::control_std_y, metrics::std_dev(fy)},
-      {m::control_std_fc_x, metrics::std_dev(win("f_c_x"))},
-      {m::control_std_fc_y, metrics::std_dev(win("f_c_y"))},
-      {m::control_chatter_x, rms_increment(win("f_c_x"))},
-      {m::control_chatter_y, rms_increment(win("f_c_y"))},
-      {m::gain_final_t, win("K_c_t").back()},
-      {m::gain_final_n, win("K_c_n").back()},
-      {m::estimate_error_max, 1e6 * metrics::max_abs(est_err)},
-      {m::eq8_error_max, 1e6 * metrics::max_abs(eq8_err)},
-  };
-  for (const auto& [metric, value] : values) o.metrics.set(metric, value);
+  const auto fx = win("f_x"), fy = win("f_y");
   report::Figure f;
   f.title = "Feed drive: errors, forces and gain";
   f.panels.push_back({"Tracking errors", "t [s]", "[um]",

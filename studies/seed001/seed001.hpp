@@ -88,6 +88,13 @@ struct Config {
     v("compensator", s.compensator, "friction compensator or estimator");
     v("metrics", s.metrics, "metric window");
   }
+  // A metrics window that starts after the run ends would make every metric empty.
+  template <class R>
+  void relations(R& r) const {
+    if (!(metrics.t_start < loop.duration))
+      r.require(false, "metrics.t_start",
+                "must be < loop.duration (" + format_number(loop.duration) + " s), got " + format_number(metrics.t_start) + " s");
+  }
 };
 
 using RigConfig = Config<plant::InertiaParams>;   // kind ekbf_rig

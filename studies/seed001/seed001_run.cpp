@@ -1,6 +1,8 @@
 // Run functions of the scenario kinds ekbf_rig and ekbf_sim: build the plant and the controller
 // stack a config names, run the sampled loop, and compute the metrics the studies compare.
 #include <cmath>
+#include <span>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -35,22 +37,48 @@ const std::string kInput{plant::Inertia::input_names[0]};
 const std::string kFriction = sim::force_column(plant::Inertia::contact_names[0]);
 using Stack = control::StackSignals;
 
-void add_metrics(scenario::Outcome& out, const MetricsConfig& m) {
-  const auto& tr = out.trace;
-  if (tr.rows() == 0) return;
-  const auto& t = tr.column(sim::kTime);
-  const metrics::Window w{m.t_start};
-  const auto window = [&](const std::vector<double>& x) { return metrics::in_window(t, x, w); };
-  const auto error = window(difference(tr.column(Stack::theta_ref), tr.column(kAngle)));
-  const auto measured = window(tr.column(Stack::error_measured));
-  const auto friction_error = window(difference(tr.column(Stack::friction_estimate), tr.column(kFriction)));
-  out.metrics.set(metric::rms_error, metrics::rms(error));
-  out.metrics.set(metric::rms_error_measured, metrics::rms(measured));
-  out.metrics.set(metric::max_abs_error, metrics::max_abs(error));
-  out.metrics.set(metric::rms_friction_estimate_error, metrics::rms(friction_error));
-  out.metrics.set(metric::rms_friction, metrics::rms(window(tr.column(kFriction))));
-  out.metrics.set(metric::rms_u, metrics::rms(window(tr.column(kInput))));
-}
+// The metrics over t >= metrics.t_start, accumulated online at every control period (independent
+// of loop.record_period).
+class OnlineMetrics {
+ public:
+  explicit OnlineMetrics(const MetricsConfig& m) : t_start_(m.t_start) {}
+  void operator()(const std::vector<std::string>& names, std::span<const double> row) {
+    if (!resolved_) resolve(names);
+    if (!(row[i_t_] >= t_start_)) return;
+    const double error = row[i_ref_] - row[i_angle_];
+    error_.add(error);
+    measured_.add(row[i_measured_]);
+    friction_error_.add(row[i_estimate_] - row[i_friction_]);
+    friction_.add(row[i_friction_]);
+    u_.add(row[i_input_]);
+  }
+  void set(scenario::Outcome& out) const {
+    if (error_.count() == 0) return;
+    out.metrics.set(metric::rms_error, error_.rms());
+    out.metrics.set(metric::rms_error_measured, measured_.rms());
+    out.metrics.set(metric::max_abs_error, error_.max_abs());
+    out.metrics.set(metric::rms_friction_estimate_error, friction_error_.rms());
+    out.metrics.set(metric::rms_friction, friction_.rms());
+    out.metrics.set(metric::rms_u, u_.rms());
+  }
+
+ private:
+  void resolve(const std::vector<std::string>& names) {
+    const auto at = [&](std::string_view name) { return column_index(names, name); };
+    i_t_ = at(sim::kTime.name);
+    i_ref_ = at(Stack::theta_ref.name);
+    i_angle_ = at(kAngle);
+    i_measured_ = at(Stack::error_measured.name);
+    i_estimate_ = at(Stack::friction_estimate.name);
+    i_friction_ = at(kFriction);
+    i_input_ = at(kInput);
+    resolved_ = true;
+  }
+  double t_start_;
+  bool resolved_ = false;
+  std::size_t i_t_ = 0, i_ref_ = 0, i_angle_ = 0, i_measured_ = 0, i_estimate_ = 0, i_friction_ = 0, i_input_ = 0;
+  metrics::Accumulator error_, measured_, friction_error_, friction_, u_;
+};
 
 report::Panel panel(std::string title, std::string xlabel, std::string ylabel, std::vector<report::Series> series) {
   report::Panel p;
@@ -81,8 +109,9 @@ scenario::Outcome simulate_stack(const Plant& plant, const Config<PlantParams>& 
                                  const scenario::RunOptions& o) {
   control::CompensatedPid<Compensator> stack(c.control, std::move(compensator));
   scenario::Outcome out;
-  out.run = sim::simulate(plant, stack, c.loop, &out.trace);
-  add_metrics(out, c.metrics);
+  OnlineMetrics online(c.metrics);
+  out.run = sim::simulate(plant, stack, c.loop, &out.trace, online);
+  online.set(out);
   if (o.keep_trace) add_figures(out);
   return out;
 }

@@ -22,14 +22,33 @@
 
 namespace frictionlab::control {
 
+// When the compensator's state enters the output: `immediate` (default) applies T̂_f advanced over
+// the coming period [t_k, t_k+1] at t_k; `delayed` applies the state reached at t_k (the value
+// advanced over the previous period), i.e. one sample later, as an implementation that updates
+// its state after computing the output does.
+enum class DahlApply { kImmediate, kDelayed };
+
+}  // namespace frictionlab::control
+
+template <>
+struct frictionlab::EnumNames<frictionlab::control::DahlApply> {
+  using A = frictionlab::control::DahlApply;
+  static constexpr std::array<std::pair<A, std::string_view>, 2> values{
+      {{A::kImmediate, "immediate"}, {A::kDelayed, "delayed"}}};
+};
+
+namespace frictionlab::control {
+
 struct DahlCompensatorParams {
   friction::DahlParams dahl{0.128, 1.0 / 16.0};
   VelocitySource velocity_source = VelocitySource::kReference;
+  DahlApply apply = DahlApply::kImmediate;
 
   template <class Self, class V>
   static void fields(Self& s, V& v) {
     v("dahl", s.dahl, "Coulomb level Tc and time constant τ");
     v("velocity_source", s.velocity_source, "reference | measured: the ω in sgn(ω)");
+    v("apply", s.apply, "immediate (state advanced over the coming period) | delayed (one sample later)");
   }
 };
 
@@ -43,8 +62,9 @@ class DahlCompensator {
   Status step(const estimate::Sample& s, double period, double& friction_estimate) noexcept {
     if (!(period > 0.0)) return Status::kInvalidInput;
     const double w = p_.velocity_source == VelocitySource::kReference ? s.ref_velocity : s.velocity;
+    const double before = state_.force;
     state_.force = friction::advance_exact(p_.dahl, state_, w, 1.0, period).state;
-    friction_estimate = state_.force;
+    friction_estimate = p_.apply == DahlApply::kImmediate ? state_.force : before;
     return Status::kOk;
   }
   void signal_values(double*) const noexcept {}

@@ -14,7 +14,10 @@
 //  - `observer_input`: `residual` (default) feeds the observer f_total − f_f, so d̂ estimates only
 //    what Eq. 4 misses and f_f + d̂ together cancel the friction once; `total` feeds f_total, so d̂
 //    estimates the whole friction and f_f is added on top of it (the compensator is counted twice).
-//  - viscous friction once: when Eq. 4 runs with include_viscous, the controller's C q̇ is dropped.
+//  - viscous friction once: on each axis whose Eq. 4 compensator runs with include_viscous, the
+//    controller's C q̇ of that axis is dropped (the other axis keeps its own). `smc_keeps_viscous`
+//    true keeps C q̇ in the SMC law on both axes even then (seed 000 Eqs. 5 and 19 as literally
+//    printed: β3 v is then compensated twice); default false.
 // Velocity: backward difference of the encoder positions (the first sample uses ṙ(0)).
 // step() is noexcept, allocation-free, takes the period, returns a Status.
 #include <array>
@@ -57,6 +60,7 @@ struct FeedDriveControllerParams {
   estimate::DisturbanceObserverParams observer_x;  // Table I: k_ev = 40, k_ed = 50
   estimate::DisturbanceObserverParams observer_y;
   ObserverInput observer_input = ObserverInput::kResidual;
+  bool smc_keeps_viscous = false;  // true: C q̇ stays in the SMC law while Eq. 4 also carries β3 v
 
   template <class Self, class V>
   static void fields(Self& s, V& v) {
@@ -68,6 +72,8 @@ struct FeedDriveControllerParams {
     v("observer_x", s.observer_x, "X axis disturbance observer");
     v("observer_y", s.observer_y, "Y axis disturbance observer");
     v("observer_input", s.observer_input, "residual (f_total - f_f) | total (f_total)");
+    v("smc_keeps_viscous", s.smc_keeps_viscous,
+      "keep C q_dot in the SMC law on an axis whose compensator includes viscous (paper as printed)");
   }
 };
 
@@ -147,10 +153,13 @@ class FeedDriveController {
     s_.previous_position = q;
     s_.started = true;
 
-    const bool viscous_in_compensator =
-        p_.friction_compensation && p_.compensator_x.include_viscous && p_.compensator_y.include_viscous;
+    // Each axis on its own: C q̇ of an axis is dropped only when that axis's compensator carries β3 v.
+    const bool smc_viscous_x =
+        p_.smc_keeps_viscous || !(p_.friction_compensation && p_.compensator_x.include_viscous);
+    const bool smc_viscous_y =
+        p_.smc_keeps_viscous || !(p_.friction_compensation && p_.compensator_y.include_viscous);
     Vec2 f_c;
-    st = worst(st, smc_.step(path_, t, q, s_.velocity, period, !viscous_in_compensator, f_c));
+    st = worst(st, smc_.step(path_, t, q, s_.velocity, period, smc_viscous_x, smc_viscous_y, f_c));
     if (!ok(st)) return s_.status = st;
     Vec2& f_f = s_.friction_compensation;
     f_f.setZero();

@@ -64,8 +64,8 @@ struct PidParams {
     v("kd", s.kd, Range::nonnegative(), "N m s/rad", "derivative gain Kd");
     v("derivative_filter_time", s.derivative_filter_time, Range::nonnegative(), "s",
       "first-order filter on the derivative (0 = none)");
-    v("integral_limit", s.integral_limit, Range::positive(), "N m", "bound of Ki·∫e (anti-windup)");
-    v("output_limit", s.output_limit, Range::positive(), "N m", "bound of the output (anti-windup)");
+    v("integral_limit", s.integral_limit, Range::positive().unlimited(), "N m", "bound of Ki·∫e (anti-windup)");
+    v("output_limit", s.output_limit, Range::positive().unlimited(), "N m", "bound of the output (anti-windup)");
     v("feedforward_inertia", s.feedforward_inertia, Range::nonnegative(), "kg m^2",
       "J of the acceleration feedforward J θ̈_d");
   }

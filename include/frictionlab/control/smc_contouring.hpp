@@ -109,8 +109,13 @@ class SmcContouring {
   }
   // One period: q, q̇ measured [m, m/s] at time t; writes f_c [N]. C q̇ is included only when
   // include_viscous (the feed-drive stack turns it off when Eq. 4 compensates β3 v).
+  // Per axis: C_x q̇_x is included when include_viscous_x, C_y q̇_y when include_viscous_y.
   Status step(const path::PathParams& path, double t, const Vec2& q, const Vec2& q_d1, double period,
-              bool include_viscous, Vec2& force) noexcept;
+              bool include_viscous_x, bool include_viscous_y, Vec2& force) noexcept;
+  Status step(const path::PathParams& path, double t, const Vec2& q, const Vec2& q_d1, double period,
+              bool include_viscous, Vec2& force) noexcept {
+    return step(path, t, q, q_d1, period, include_viscous, include_viscous, force);
+  }
   const SmcState& state() const noexcept { return s_; }
   const SmcParams& params() const noexcept { return p_; }
 
@@ -127,7 +132,8 @@ class SmcContouring {
 };
 
 inline Status SmcContouring::step(const path::PathParams& path, double t, const Vec2& q, const Vec2& q_d1,
-                                  double period, bool include_viscous, Vec2& force) noexcept {
+                                  double period, bool include_viscous_x, bool include_viscous_y,
+                                  Vec2& force) noexcept {
   if (!(period > 0.0) || !q.allFinite() || !q_d1.allFinite()) return Status::kInvalidInput;
   const contour::Kinematics k = contour::kinematics(path, p_.estimate, t, q, q_d1);
   const Vec2 lambda(p_.lambda_t, p_.lambda_n), beta(p_.beta_t, p_.beta_n);
@@ -148,7 +154,8 @@ inline Status SmcContouring::step(const path::PathParams& path, double t, const 
   const Vec2 q_d2 = (B_inv / det) * rhs;
   const Vec2 mass(p_.mass_x, p_.mass_y), viscous(p_.viscous_x, p_.viscous_y);
   force = mass.cwiseProduct(q_d2);
-  if (include_viscous) force += viscous.cwiseProduct(q_d1);
+  if (include_viscous_x) force(0) += viscous(0) * q_d1(0);
+  if (include_viscous_y) force(1) += viscous(1) * q_d1(1);
 
   s_.e = k.e;
   s_.e_d1 = k.e_d1;

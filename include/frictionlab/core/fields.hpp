@@ -27,12 +27,23 @@
 
 namespace frictionlab {
 
-// Allowed interval of a numeric field; infinite bounds mean "no limit".
+// Allowed interval of a numeric field. Infinite bounds mean the interval is unbounded on that
+// side, but the value itself must still be finite: an infinite value (.inf, INF, infinity, -.inf)
+// is accepted only by a field whose range says `unlimited()` ("no limit", e.g. an actuator or
+// anti-windup bound), and then only +infinity. NaN is never allowed.
 struct Range {
   double min = -std::numeric_limits<double>::infinity();
   double max = std::numeric_limits<double>::infinity();
   bool min_open = false;  // true: value must be > min (not >=)
   bool max_open = false;
+  bool allow_unlimited = false;  // true: +infinity means "no limit" and is accepted
+
+  // The same interval, also accepting +infinity as "no limit".
+  constexpr Range unlimited() const noexcept {
+    Range r = *this;
+    r.allow_unlimited = true;
+    return r;
+  }
 
   static constexpr Range any() noexcept { return {}; }
   static constexpr Range positive() noexcept {
@@ -46,14 +57,15 @@ struct Range {
     return {lo, std::numeric_limits<double>::infinity(), false, false};
   }
 
-  // NaN is never allowed; +infinity is allowed only where max is +infinity (meaning "no limit").
+  // NaN is never allowed; +infinity only where allow_unlimited (and max is +infinity).
   bool contains(double x) const noexcept {
     if (std::isnan(x)) return false;
+    if (std::isinf(x) && !(allow_unlimited && x > 0 && std::isinf(max))) return false;
     if (min_open ? !(x > min) : !(x >= min)) return false;
     if (max_open ? !(x < max) : !(x <= max)) return false;
     return true;
   }
-  std::string describe() const;  // e.g. "> 0", "in [0, 1]", "any finite number"
+  std::string describe() const;  // e.g. "finite and > 0", "in [0, 1]", "> 0, or .inf for no limit"
 };
 
 // Names of an enum's values, for parsing and printing. Specialise for each enum used in a

@@ -5,6 +5,8 @@
 //   // "plant.friction.lugre.sigma0 must be > 0, got -3"
 //
 // A Locator, when given, adds where a value came from ("scenarios/gear.yaml:14", "--set").
+#include <cmath>
+#include <initializer_list>
 #include <string>
 #include <string_view>
 
@@ -41,6 +43,28 @@ class RelationChecker {
   void require(bool condition, std::string_view field, std::string_view message) const {
     if (!condition) throw_invalid(join(prefix_, field), message, "", where_);
   }
+  // A relation among several fields, reported under the first one's name but located where the
+  // first of them that a --set override changed comes from (the likely culprit), else where the
+  // first one comes from.
+  void require_among(bool condition, std::initializer_list<std::string_view> fields, std::string_view message) const {
+    if (condition) return;
+    const std::string first = join(prefix_, *fields.begin());
+    std::string location;
+    if (where_) {
+      for (auto f : fields) {
+        const std::string w = where_->where(join(prefix_, f));
+        if (w.rfind("--set ", 0) == 0) {
+          location = w;
+          break;
+        }
+      }
+      if (location.empty()) location = where_->where(first);
+    }
+    std::string msg = location.empty() ? first : location + ": " + first;
+    msg += ' ';
+    msg += message;
+    throw InvalidParameter(msg);
+  }
 
  private:
   std::string_view prefix_;
@@ -52,7 +76,9 @@ class Validator {
   Validator(std::string prefix, const Locator* where) : prefix_(std::move(prefix)), where_(where) {}
 
   void operator()(std::string_view name, const double& x, Range r, std::string_view, std::string_view) const {
-    if (!r.contains(x)) throw_invalid(join(prefix_, name), "must be " + r.describe(), format_number(x), where_);
+    if (!r.contains(x))
+      throw_invalid(join(prefix_, name), (std::isinf(x) ? "must be finite (" + r.describe() + ")" : "must be " + r.describe()),
+                    format_number(x), where_);
   }
   void operator()(std::string_view name, const int& x, Range r, std::string_view, std::string_view) const {
     if (!r.contains(x)) throw_invalid(join(prefix_, name), "must be " + r.describe(), std::to_string(x), where_);

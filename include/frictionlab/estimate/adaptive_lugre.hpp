@@ -46,7 +46,7 @@ struct AdaptiveLuGreGains {
     v("k", s.k, Range::nonnegative(), "1/s", "observer error gain k");
     v("theta_initial", s.theta_initial, Range::any(), "-", "initial Θ̂ (1 = the nominal level)");
     v("theta_min", s.theta_min, Range::any(), "-", "lower bound of Θ̂");
-    v("theta_max", s.theta_max, Range::any(), "-", "upper bound of Θ̂");
+    v("theta_max", s.theta_max, Range::any().unlimited(), "-", "upper bound of Θ̂");
     v("substeps", s.substeps, Range::closed(1, 100000), "-", "RK4 steps per period");
   }
   template <class R>

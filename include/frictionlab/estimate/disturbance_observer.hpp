@@ -12,7 +12,13 @@
 // With k_ed scaled by the mass the poles are independent of m; unscaled, k_ed in N/(m s) ("kg
 // s⁻¹" as Table I prints, loosely) gives a slow pole m times slower: with m = 30 kg, ~30×.
 //
-// Sampled form: over each period T the inputs (f, v) are held and the linear 2-state system is
+// `form: reset` is the discrete form of the seed-000 laboratory's published code: each sample,
+//   d̂ ← d̂ + T k_d' (v̂ − v),   then   v̂ ← v + T (k_v (v̂ − v) + (f − d̂)/m)
+// (explicit Euler, v̂ restarted from the measured velocity v each sample, with the old v̂ in both
+// brackets). Its disturbance error decays by about T² k_d'/m per sample; poles() and
+// time_constants() give the corrected form's continuous poles for it.
+//
+// Sampled form (corrected, literal): over each period T the inputs (f, v) are held and the linear 2-state system is
 // advanced exactly (zero-order hold): x⁺ = Φ x + Γ w, Φ = e^{AT}, Γ = A⁻¹(Φ − I)B, computed in
 // closed form for the 2×2 A and cached for the last period. Units: v̂ [m/s], d̂ [N], f [N], m [kg],
 // k_v [1/s], k_ed [1/s²] (scaled) or [N/(m s)] (unscaled).
@@ -31,15 +37,15 @@
 
 namespace frictionlab::estimate {
 
-enum class ObserverForm { kCorrected, kLiteral };
+enum class ObserverForm { kCorrected, kLiteral, kReset };
 
 }  // namespace frictionlab::estimate
 
 template <>
 struct frictionlab::EnumNames<frictionlab::estimate::ObserverForm> {
   using F = frictionlab::estimate::ObserverForm;
-  static constexpr std::array<std::pair<F, std::string_view>, 2> values{
-      {{F::kCorrected, "corrected"}, {F::kLiteral, "literal"}}};
+  static constexpr std::array<std::pair<F, std::string_view>, 3> values{
+      {{F::kCorrected, "corrected"}, {F::kLiteral, "literal"}, {F::kReset, "reset"}}};
 };
 
 namespace frictionlab::estimate {
@@ -58,7 +64,8 @@ struct DisturbanceObserverParams {
     v("k_v", s.k_v, Range::positive(), "1/s", "velocity gain k_ev");
     v("k_ed", s.k_ed, Range::positive(), "1/s^2", "disturbance gain k_ed (1/s^2 when scaled by mass)");
     v("gain_scaled_by_mass", s.gain_scaled_by_mass, "true: dd/dt = m k_ed (v_hat - v); false: k_ed (v_hat - v)");
-    v("form", s.form, "corrected (-k_v, stable) | literal (+k_v as Eq. 3 prints, unstable)");
+    v("form", s.form,
+      "corrected (-k_v, stable) | literal (+k_v as Eq. 3 prints, unstable) | reset (the lab code's Euler form)");
     v("velocity_source", s.velocity_source, "measured | reference (Eq. 3 prints the reference velocity)");
   }
 
@@ -93,6 +100,14 @@ class DisturbanceObserver {
   // Advances one period with the force f that acted over it and the velocity v over it.
   Status step(double force, double velocity, double period) noexcept {
     if (!(period > 0.0) || !std::isfinite(force) || !std::isfinite(velocity)) return Status::kInvalidInput;
+    if (p_.form == ObserverForm::kReset) {
+      const double e = s_.velocity - velocity;
+      const double d = s_.disturbance + period * p_.k_d_effective() * e;
+      const double v = velocity + period * (p_.k_v * e + (force - d) / p_.mass);
+      if (!std::isfinite(d) || !std::isfinite(v)) return Status::kNumericalFailure;
+      s_ = {v, d};
+      return Status::kOk;
+    }
     if (period != cached_period_) discretise(period);
     const Eigen::Vector2d x(s_.velocity, s_.disturbance);
     const Eigen::Vector2d w(force, velocity);

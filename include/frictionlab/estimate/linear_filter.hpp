@@ -24,6 +24,11 @@ namespace frictionlab::estimate {
 
 enum class FilterForm { kDiscrete, kContinuous };
 enum class ProcessNoise { kDensity, kPerStep };
+// At the first sample: `start` (default) only initialises the estimate (x0, P0 from the
+// estimator, its measured coordinates from y); `update` also takes the measurement update with
+// that first y (Joseph form, both filter forms), as implementations that run predict/update from
+// the very first sample do.
+enum class FirstSample { kStart, kUpdate };
 
 }  // namespace frictionlab::estimate
 
@@ -39,6 +44,11 @@ struct frictionlab::EnumNames<frictionlab::estimate::ProcessNoise> {
   static constexpr std::array<std::pair<P, std::string_view>, 2> values{
       {{P::kDensity, "density"}, {P::kPerStep, "per_step"}}};
 };
+template <>
+struct frictionlab::EnumNames<frictionlab::estimate::FirstSample> {
+  using F = frictionlab::estimate::FirstSample;
+  static constexpr std::array<std::pair<F, std::string_view>, 2> values{{{F::kStart, "start"}, {F::kUpdate, "update"}}};
+};
 
 namespace frictionlab::estimate {
 
@@ -47,6 +57,7 @@ struct FilterSettings {
   ProcessNoise process_noise = ProcessNoise::kDensity;
   double measurement_variance = 3.29e-6;  // R [rad²]: default q²/12 of a 1000-count encoder
   int substeps = 10;                      // continuous form: RK4 steps per period
+  FirstSample first_sample = FirstSample::kStart;
 
   template <class Self, class V>
   static void fields(Self& s, V& v) {
@@ -55,6 +66,7 @@ struct FilterSettings {
     v("measurement_variance", s.measurement_variance, Range::positive(), "rad^2",
       "R per sample; the continuous form uses the density R·T");
     v("substeps", s.substeps, Range::closed(1, 100000), "-", "continuous form: RK4 steps per period");
+    v("first_sample", s.first_sample, "start (initialise only) | update (also a measurement update at the first sample)");
   }
 };
 
@@ -87,7 +99,8 @@ class SwitchedLinearFilter {
   }
 
   // One period of an estimator: the first measurement starts the filter at the x0, P0 that
-  // start(x0, p0) fills in (called only then); every later one is step(u, y, period).
+  // start(x0, p0) fills in (called only then), with a measurement update when first_sample is
+  // update; every later one is step(u, y, period).
   template <class Start>
   Status start_or_step(double u, double y, double period, Start start) noexcept {
     if (started_) return step(u, y, period);
@@ -95,6 +108,8 @@ class SwitchedLinearFilter {
     Matrix<N, N> p0;
     start(x0, p0);
     reset(x0, p0, y);
+    if (settings_.first_sample == FirstSample::kUpdate)
+      return update_joseph<N, 1>(model_.h, Matrix<1, 1>(settings_.measurement_variance), Vector<1>(y), x_, p_);
     return Status::kOk;
   }
 

@@ -12,7 +12,10 @@
 //   circle_contour_error = | R − sqrt((x − cx)² + (y − cy)²) |     (seed 000 Eq. 21)
 //   percent_change(a, b) = 100 (b − a) / |a|
 // A Window keeps samples with t0 <= t <= t1.
+// Accumulator and Integral (below) compute them online, one sample at a time.
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <limits>
 #include <span>
 #include <vector>
@@ -49,5 +52,47 @@ std::vector<double> circle_contour_error(std::span<const double> x, std::span<co
                                          double cx = 0.0, double cy = 0.0);
 
 double percent_change(double from, double to);
+
+// Online forms, fed one sample at a time (a run's metrics at the full control rate, without
+// keeping the samples): the same definitions as above; sums in the same order, except std_dev,
+// which uses Welford's update (equal to the two-pass form up to rounding).
+class Accumulator {
+ public:
+  void add(double x) noexcept {
+    ++n_;
+    sum_sq_ += x * x;
+    sum_abs_ += std::fabs(x);
+    max_abs_ = std::max(max_abs_, std::fabs(x));
+    const double d = x - mean_;
+    mean_ += d / static_cast<double>(n_);
+    m2_ += d * (x - mean_);
+  }
+  std::size_t count() const noexcept { return n_; }
+  double rms() const noexcept { return n_ ? std::sqrt(sum_sq_ / static_cast<double>(n_)) : nan(); }
+  double mean_abs() const noexcept { return n_ ? sum_abs_ / static_cast<double>(n_) : nan(); }
+  double max_abs() const noexcept { return n_ ? max_abs_ : nan(); }
+  double std_dev() const noexcept { return n_ ? std::sqrt(m2_ / static_cast<double>(n_)) : nan(); }
+
+ private:
+  static double nan() noexcept { return std::numeric_limits<double>::quiet_NaN(); }
+  std::size_t n_ = 0;
+  double sum_sq_ = 0.0, sum_abs_ = 0.0, max_abs_ = 0.0, mean_ = 0.0, m2_ = 0.0;
+};
+
+// Trapezoidal ∫ p dt of samples (t_i, p_i) given in time order (0 for fewer than two samples).
+class Integral {
+ public:
+  void add(double t, double p) noexcept {
+    if (started_) sum_ += 0.5 * (p_ + p) * (t - t_);
+    started_ = true;
+    t_ = t;
+    p_ = p;
+  }
+  double value() const noexcept { return sum_; }
+
+ private:
+  bool started_ = false;
+  double t_ = 0.0, p_ = 0.0, sum_ = 0.0;
+};
 
 }  // namespace frictionlab::metrics

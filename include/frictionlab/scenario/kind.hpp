@@ -63,6 +63,9 @@ class Origins : public Locator {
 
 double parse_double(const YAML::Node& n, const Origins& o, const std::string& path);
 long long parse_integer(const YAML::Node& n, const Origins& o, const std::string& path);
+std::uint64_t parse_unsigned(const YAML::Node& n, const Origins& o, const std::string& path);
+// A user's text as echoed in a message: at most 80 characters, then its length.
+std::string shown(std::string_view text);
 bool parse_bool(const YAML::Node& n, const Origins& o, const std::string& path);
 std::string parse_string(const YAML::Node& n, const Origins& o, const std::string& path);
 void check_known_keys(const YAML::Node& map, const std::set<std::string, std::less<>>& known, const Origins& o,
@@ -107,13 +110,11 @@ class YamlReader {
     } else if constexpr (NamedEnum<T>) {
       const std::string s = parse_string(n, o_, path);
       if (!enum_from_name(s, x))
-        fail_at(o_, path, fmt::format("must be one of {}, got '{}'", enum_choices<T>(), s));
+        fail_at(o_, path, fmt::format("must be one of {}, got '{}'", enum_choices<T>(), shown(s)));
     } else if constexpr (std::is_same_v<T, bool>) {
       x = parse_bool(n, o_, path);
     } else if constexpr (std::is_same_v<T, std::uint64_t>) {
-      const long long v = parse_integer(n, o_, path);
-      if (v < 0) fail_at(o_, path, fmt::format("must be a non-negative integer, got {}", v));
-      x = static_cast<std::uint64_t>(v);
+      x = parse_unsigned(n, o_, path);
     } else if constexpr (std::is_same_v<T, std::string>) {
       x = parse_string(n, o_, path);
     } else if constexpr (std::is_same_v<T, std::vector<double>>) {
@@ -133,8 +134,18 @@ class YamlReader {
     if (!node_.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
     const YAML::Node& map = node_;  // const access: never inserts the key
     const YAML::Node n = map[std::string(name)];
-    if (n) record_line(n, o_, join_path(prefix_, name));
-    return n.IsDefined() && !n.IsNull() ? n : YAML::Node(YAML::NodeType::Undefined);
+    if (!n.IsDefined()) return YAML::Node(YAML::NodeType::Undefined);
+    const std::string path = join_path(prefix_, name);
+    record_line(n, o_, path);
+    // An empty value (`key:`, `key: ~`, `key: null`) is a mistake, never "the default".
+    if (n.IsNull()) {
+      // An empty value's mark is the next token's: the key's own line is the one to name.
+      for (auto it = node_.begin(); it != node_.end(); ++it)
+        if (it->first.IsScalar() && it->first.Scalar() == name && it->first.Mark().line >= 0)
+          o_.lines[path] = it->first.Mark().line + 1;
+      fail_at(o_, path, "has no value (empty, ~ or null); give one, or leave the key out for the default");
+    }
+    return n;
   }
   YAML::Node node_;
   Origins& o_;

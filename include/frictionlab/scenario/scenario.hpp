@@ -11,6 +11,7 @@
 // Scenario kinds and built-in scenario files are registered by the program that uses them
 // (scenario/kind.hpp: register_kind, register_builtin_file); the frictionlab command line
 // registers the paper studies' kinds and files (studies/) in its main.
+#include <cstddef>
 #include <functional>
 #include <span>
 #include <string>
@@ -48,6 +49,11 @@ struct Scenario {
   std::span<const metrics::Metric> metrics;  // what the kind computes
   std::function<Outcome(const RunOptions&)> run;
 };
+
+// The largest scenario text load() and load_text() accept (4 MiB; the built-in files are a few
+// kB): yaml-cpp needs about 100 times a document's size in memory, so a bound on the input is a
+// bound on the parser's memory. Larger input is refused with the size and this limit.
+inline constexpr std::size_t kMaxScenarioBytes = std::size_t{4} << 20;
 
 // Loads a scenario from a file path, or a built-in name ("ekbf_sim" or "scenarios/ekbf_sim.yaml"),
 // applying overrides "a.b.c=value" in order. Throws InvalidParameter with file:line:key, value

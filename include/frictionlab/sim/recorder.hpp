@@ -31,7 +31,8 @@ class Recorder {
   const std::vector<double>& column(int i) const { return data_.at(static_cast<std::size_t>(i)); }
   bool has(std::string_view name) const noexcept { return index(name) >= 0; }
 
-  // CSV with a header "name [unit]"; full double precision (round trip).
+  // CSV with a header "name [unit]"; full double precision (round trip); a non-finite value is
+  // an empty cell.
   void write_csv(const std::string& path) const;
 
  private:
