@@ -15,6 +15,7 @@ packages=(
   libbenchmark-dev       # bench/ target
   gnuplot-nox            # PNG and SVG figures
   python3-numpy python3-scipy  # the scipy peer baseline in bench/
+  pybind11-dev python3-dev python3-pytest python3-matplotlib python3-venv  # the Python package (python/)
   time                   # GNU /usr/bin/time: wall time and peak memory in scripts/performance.py
 )
 missing=()

@@ -1,0 +1,61 @@
+"""Step objects of the real-time classes (frictionlab::rt), for teaching, prototyping and replaying
+logs. ``status = obj.step(...)`` advances one sample (0 ok, 1 limited, < 0 error: status_name);
+``obj.replay(period, **arrays)`` runs the same C++ loop over whole arrays, the GIL released, and
+returns a dict of arrays. Parameters are the scenario files' fields (same names, ranges, messages).
+"""
+from __future__ import annotations
+
+from typing import Any, Mapping, Optional
+
+from . import _frictionlab as _core
+
+status_name = _core.rt.status_name
+static_compensation = _core.rt.static_compensation
+AdaptiveDahl = _core.rt.AdaptiveDahl
+AdaptiveLuGre = _core.rt.AdaptiveLuGre
+
+
+def _params(params: Optional[Mapping[str, Any]], fields: Mapping[str, Any]) -> dict:
+    d = dict(params or {})
+    d.update(fields)
+    return d
+
+
+def DisturbanceObserver(params: Optional[Mapping[str, Any]] = None, **fields: Any):
+    """Seed 000 Eq. 3 observer: mass [kg], k_v [1/s], k_ed [1/s^2], ... ; step(force [N],
+    velocity [m/s], period [s]); replay(period, force=, velocity=) -> velocity, disturbance, status."""
+    return _core.rt.DisturbanceObserver(_params(params, fields))
+
+
+def Pid(params: Optional[Mapping[str, Any]] = None, **fields: Any):
+    """PID with feedforward: step(error, feedforward, period) -> status, .output; replay(period,
+    error=, feedforward=) -> u, status."""
+    return _core.rt.Pid(_params(params, fields))
+
+
+def FrictionKf(order: int = 2, inertia: float = 1.0, damping: float = 0.0,
+               params: Optional[Mapping[str, Any]] = None, **fields: Any):
+    """Seed 001 KF friction estimator of Gauss-Markov order 1-3 over a rigid body of inertia J
+    [kg m^2] and damping B [N m s/rad]: step(period, angle=, applied_torque=, ...);
+    replay(period, angle=, applied_torque=) -> friction_estimate, kf_velocity, kf_friction_std,
+    status. applied_torque[k] is the torque that acted over the period before sample k."""
+    makers = {1: _core.rt._friction_kf1, 2: _core.rt._friction_kf2, 3: _core.rt._friction_kf3}
+    if order not in makers:
+        raise _core.InvalidParameter(f"order must be 1, 2 or 3, got {order!r}")
+    return makers[order](float(inertia), float(damping), _params(params, fields))
+
+
+def AdaptiveDahlEstimator(inertia: float = 1.0, damping: float = 0.0, params: Optional[Mapping[str, Any]] = None,
+                          **fields: Any):
+    """Seed 001 adaptive Dahl estimator over a rigid body (same step/replay as FrictionKf)."""
+    return _core.rt._adaptive_dahl(float(inertia), float(damping), _params(params, fields))
+
+
+def AdaptiveLuGreCompensator(params: Optional[Mapping[str, Any]] = None, **fields: Any):
+    """Seed 001 adaptive LuGre compensator (gains, lugre, inertia, damping)."""
+    return _core.rt._adaptive_lugre(_params(params, fields))
+
+
+def DahlCompensator(params: Optional[Mapping[str, Any]] = None, **fields: Any):
+    """Dahl model compensator (control/dahl_compensator.hpp)."""
+    return _core.rt._dahl_compensator(_params(params, fields))

@@ -1,0 +1,295 @@
+// frictionlab.rt: step objects over the real-time classes. Each has `step(...)` (one sample,
+// returns the Status as an int: 0 ok, 1 limited, < 0 error) and `replay(period, **arrays)`, the
+// same loop over whole logged arrays in C++ with the GIL released.
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <algorithm>
+#include <array>
+#include <limits>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "arrays.hpp"
+#include "bindings.hpp"
+#include "frictionlab/control/dahl_compensator.hpp"
+#include "frictionlab/control/pid.hpp"
+#include "frictionlab/control/static_compensator.hpp"
+#include "frictionlab/core/error.hpp"
+#include "frictionlab/estimate/adaptive_dahl.hpp"
+#include "frictionlab/estimate/adaptive_lugre.hpp"
+#include "frictionlab/estimate/disturbance_observer.hpp"
+#include "frictionlab/estimate/friction_kf.hpp"
+#include "yaml_from_python.hpp"
+
+namespace frictionlab::python {
+namespace {
+
+namespace py = pybind11;
+
+void check_period(double period) {
+  if (!(period > 0.0) || !std::isfinite(period))
+    throw InvalidParameter(fmt::format("period must be > 0 and finite, got {}", period));
+}
+
+// Named 1-D input arrays of one length (absent ones are zeros; `required` must be given).
+struct Inputs {
+  std::vector<DoubleArray> arrays;
+  std::size_t n = 0;
+  const double* operator[](std::size_t i) const { return arrays[i].data(); }
+};
+
+Inputs gather(const py::kwargs& kw, const std::vector<std::string>& names, const std::vector<std::string>& required,
+              const char* what) {
+  for (auto item : kw) {
+    const auto key = item.first.cast<std::string>();
+    bool known = false;
+    for (const auto& n : names) known = known || n == key;
+    if (!known) {
+      std::string allowed;
+      for (const auto& n : names) allowed += (allowed.empty() ? "" : ", ") + n;
+      throw InvalidParameter(fmt::format("{}.replay: unknown array '{}' (allowed: {})", what, key, allowed));
+    }
+  }
+  Inputs in;
+  bool have_n = false;
+  for (const auto& r : required)
+    if (!kw.contains(r)) throw InvalidParameter(fmt::format("{}.replay needs the array '{}'", what, r));
+  for (const auto& n : names) {
+    if (!kw.contains(n)) continue;
+    DoubleArray a = as_vector(kw[py::str(n)], n);
+    if (have_n && static_cast<std::size_t>(a.size()) != in.n)
+      throw InvalidParameter(fmt::format("{}.replay: array '{}' has {} samples, expected {}", what, n, a.size(), in.n));
+    in.n = static_cast<std::size_t>(a.size());
+    have_n = true;
+  }
+  for (const auto& n : names) {
+    if (kw.contains(n)) {
+      in.arrays.push_back(as_vector(kw[py::str(n)], n));
+    } else {
+      py::array_t<double> z = new_array({static_cast<py::ssize_t>(in.n)});
+      std::fill(z.mutable_data(), z.mutable_data() + in.n, 0.0);
+      in.arrays.push_back(DoubleArray(z));
+    }
+  }
+  return in;
+}
+
+// Output columns of a replay: one array per name, n samples each.
+struct Outputs {
+  std::vector<std::string> names;
+  std::vector<py::array_t<double>> arrays;
+  std::vector<double*> data;
+  Outputs(std::vector<std::string> n, std::size_t rows) : names(std::move(n)) {
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      arrays.push_back(new_array({static_cast<py::ssize_t>(rows)}));
+      data.push_back(arrays.back().mutable_data());
+    }
+  }
+  py::dict dict() const {
+    py::dict d;
+    for (std::size_t i = 0; i < names.size(); ++i) d[py::str(names[i])] = arrays[i];
+    return d;
+  }
+};
+
+// ---- compensators and estimators: Status step(const Sample&, period, estimate&) --------------
+const std::vector<std::string> kSampleFields{"t", "angle", "velocity", "error", "ref_velocity", "applied_torque"};
+
+template <class C>
+struct Compensator {
+  C c;
+  double estimate = 0.0;
+  int step(double period, double t, double angle, double velocity, double error, double ref_velocity,
+           double applied_torque) {
+    check_period(period);
+    const estimate::Sample s{t, angle, velocity, error, ref_velocity, applied_torque};
+    return static_cast<int>(c.step(s, period, estimate));
+  }
+  py::dict signals() const {
+    std::array<double, C::signal_names.size()> v{};
+    c.signal_values(v.data());
+    py::dict d;
+    for (std::size_t i = 0; i < v.size(); ++i) d[py::str(std::string(C::signal_names[i].name))] = v[i];
+    return d;
+  }
+  // Runs over whole arrays; t defaults to k * period. Stops at the first error status (the
+  // remaining samples are NaN) and returns every sample's estimate, signals and status.
+  py::dict replay(double period, const py::kwargs& kw) {
+    check_period(period);
+    const Inputs in = gather(kw, kSampleFields, {}, "replay");
+    std::vector<std::string> names{"friction_estimate"};
+    for (const auto& s : C::signal_names) names.emplace_back(s.name);
+    names.emplace_back("status");
+    Outputs out(names, in.n);
+    const bool has_t = kw.contains("t");
+    {
+      py::gil_scoped_release nogil;
+      std::array<double, C::signal_names.size()> v{};
+      bool failed = false;
+      for (std::size_t k = 0; k < in.n; ++k) {
+        if (failed) {
+          for (auto* d : out.data) d[k] = std::numeric_limits<double>::quiet_NaN();
+          continue;
+        }
+        const double t = has_t ? in[0][k] : static_cast<double>(k) * period;
+        const estimate::Sample s{t, in[1][k], in[2][k], in[3][k], in[4][k], in[5][k]};
+        const Status st = c.step(s, period, estimate);
+        c.signal_values(v.data());
+        out.data[0][k] = estimate;
+        for (std::size_t i = 0; i < v.size(); ++i) out.data[1 + i][k] = v[i];
+        out.data[names.size() - 1][k] = static_cast<double>(static_cast<int>(st));
+        failed = !ok(st);
+      }
+    }
+    return out.dict();
+  }
+};
+
+template <class C, class... Extra>
+void bind_compensator(py::module_& m, const char* name, const char* doc) {
+  using W = Compensator<C>;
+  py::class_<W>(m, name, doc)
+      .def("step", &W::step, py::arg("period"), py::kw_only(), py::arg("t") = 0.0, py::arg("angle") = 0.0,
+           py::arg("velocity") = 0.0, py::arg("error") = 0.0, py::arg("ref_velocity") = 0.0,
+           py::arg("applied_torque") = 0.0,
+           "One control period: the Sample fields (estimate/sample.hpp) [rad, rad/s, N m]; returns the status.")
+      .def("replay", &W::replay, py::arg("period"),
+           "Runs over whole arrays named t, angle, velocity, error, ref_velocity, applied_torque (absent: zeros; "
+           "t: k * period); returns friction_estimate, the object's signals and status per sample.")
+      .def("reset", [](W& w) { w.c.reset(); w.estimate = 0.0; })
+      .def_property_readonly("friction_estimate", [](const W& w) { return w.estimate; }, "[N m]")
+      .def_property_readonly("signals", &W::signals);
+}
+
+estimate::RigidBody rigid_body(double inertia, double damping) {
+  if (!(inertia > 0.0) || !std::isfinite(inertia))
+    throw InvalidParameter(fmt::format("inertia must be > 0, got {}", inertia));
+  if (!(damping >= 0.0) || !std::isfinite(damping))
+    throw InvalidParameter(fmt::format("damping must be >= 0, got {}", damping));
+  return {inertia, damping};
+}
+
+template <int Order>
+Compensator<estimate::FrictionKf<estimate::RigidBody, Order>> make_kf(double inertia, double damping, py::handle params) {
+  auto p = read_fields<estimate::FrictionKfParams>(params, "frictionlab.rt.FrictionKf");
+  p.order = Order;
+  return {estimate::FrictionKf<estimate::RigidBody, Order>(rigid_body(inertia, damping), p)};
+}
+
+// ---- the disturbance observer (seed 000 Eq. 3) -------------------------------------------------
+struct Observer {
+  estimate::DisturbanceObserver o;
+  py::dict replay(double period, const py::kwargs& kw) {
+    check_period(period);
+    const Inputs in = gather(kw, {"force", "velocity"}, {"force", "velocity"}, "DisturbanceObserver");
+    Outputs out({"velocity", "disturbance", "status"}, in.n);
+    {
+      py::gil_scoped_release nogil;
+      bool failed = false;
+      for (std::size_t k = 0; k < in.n; ++k) {
+        const Status st = failed ? Status::kInvalidInput : o.step(in[0][k], in[1][k], period);
+        failed = failed || !ok(st);
+        out.data[0][k] = failed ? std::numeric_limits<double>::quiet_NaN() : o.state().velocity;
+        out.data[1][k] = failed ? std::numeric_limits<double>::quiet_NaN() : o.state().disturbance;
+        out.data[2][k] = static_cast<double>(static_cast<int>(st));
+      }
+    }
+    return out.dict();
+  }
+};
+
+// ---- PID with feedforward ----------------------------------------------------------------------
+struct PidObject {
+  control::Pid pid;
+  double u = 0.0;
+  py::dict replay(double period, const py::kwargs& kw) {
+    check_period(period);
+    const Inputs in = gather(kw, {"error", "feedforward"}, {"error"}, "Pid");
+    Outputs out({"u", "status"}, in.n);
+    {
+      py::gil_scoped_release nogil;
+      for (std::size_t k = 0; k < in.n; ++k) {
+        const Status st = pid.step(in[0][k], in[1][k], period, u);
+        out.data[0][k] = u;
+        out.data[1][k] = static_cast<double>(static_cast<int>(st));
+      }
+    }
+    return out.dict();
+  }
+};
+
+}  // namespace
+
+void bind_rt(py::module_& m) {
+  m.def("status_name", [](int s) { return std::string(to_string(static_cast<Status>(s))); }, py::arg("status"));
+
+  py::class_<Observer>(m, "DisturbanceObserver",
+                       "Seed 000 Eq. 3 (stable form), sampled exactly under zero-order hold: v_hat [m/s], d_hat [N].")
+      .def(py::init([](py::handle params) {
+             return Observer{estimate::DisturbanceObserver(
+                 read_fields<estimate::DisturbanceObserverParams>(params, "frictionlab.rt.DisturbanceObserver"))};
+           }),
+           py::arg("params"))
+      .def("step", [](Observer& w, double force, double velocity, double period) {
+             check_period(period);
+             return static_cast<int>(w.o.step(force, velocity, period));
+           }, py::arg("force"), py::arg("velocity"), py::arg("period"),
+           "One period with the force f [N] that acted over it and the velocity v [m/s]; returns the status.")
+      .def("reset", [](Observer& w, double v, double d) { w.o.reset(v, d); }, py::arg("velocity") = 0.0,
+           py::arg("disturbance") = 0.0)
+      .def("replay", &Observer::replay, py::arg("period"),
+           "Steps over arrays force [N] and velocity [m/s]; returns velocity, disturbance, status per sample.")
+      .def_property_readonly("velocity", [](const Observer& w) { return w.o.state().velocity; }, "v_hat [m/s]")
+      .def_property_readonly("disturbance", [](const Observer& w) { return w.o.state().disturbance; }, "d_hat [N]");
+
+  py::class_<PidObject>(m, "Pid", "PID with feedforward (control/pid.hpp).")
+      .def(py::init([](py::handle params) {
+             return PidObject{control::Pid(read_fields<control::PidParams>(params, "frictionlab.rt.Pid"))};
+           }),
+           py::arg("params"))
+      .def("step", [](PidObject& w, double error, double feedforward, double period) {
+             check_period(period);
+             return static_cast<int>(w.pid.step(error, feedforward, period, w.u));
+           }, py::arg("error"), py::arg("feedforward"), py::arg("period"))
+      .def("reset", [](PidObject& w) { w.pid.reset(); w.u = 0.0; })
+      .def("replay", &PidObject::replay, py::arg("period"))
+      .def_property_readonly("output", [](const PidObject& w) { return w.u; }, "u of the last step");
+
+  m.def("static_compensation", [](py::handle params, double v_reference, double v_measured) {
+          const auto p = read_fields<control::StaticCompensatorParams>(params, "frictionlab.rt.static_compensation");
+          return control::static_compensation(p, v_reference, v_measured);
+        }, py::arg("params"), py::arg("v_reference"), py::arg("v_measured"),
+        "Seed 000 Eq. 4 compensation force [N] for the reference and measured velocities [m/s].");
+
+  bind_compensator<estimate::FrictionKf<estimate::RigidBody, 1>>(m, "_FrictionKf1", "KF estimator, order 1");
+  bind_compensator<estimate::FrictionKf<estimate::RigidBody, 2>>(m, "_FrictionKf2", "KF estimator, order 2");
+  bind_compensator<estimate::FrictionKf<estimate::RigidBody, 3>>(m, "_FrictionKf3", "KF estimator, order 3");
+  m.def("_friction_kf1", &make_kf<1>, py::arg("inertia"), py::arg("damping"), py::arg("params"));
+  m.def("_friction_kf2", &make_kf<2>, py::arg("inertia"), py::arg("damping"), py::arg("params"));
+  m.def("_friction_kf3", &make_kf<3>, py::arg("inertia"), py::arg("damping"), py::arg("params"));
+
+  using ADahl = estimate::AdaptiveDahl<estimate::RigidBody>;
+  bind_compensator<ADahl>(m, "AdaptiveDahl", "Seed 001 adaptive Dahl estimator over a rigid body.");
+  m.def("_adaptive_dahl", [](double inertia, double damping, py::handle params) {
+    return Compensator<ADahl>{ADahl(rigid_body(inertia, damping),
+                                    read_fields<estimate::AdaptiveDahlParams>(params, "frictionlab.rt.AdaptiveDahl"))};
+  }, py::arg("inertia"), py::arg("damping"), py::arg("params"));
+
+  bind_compensator<estimate::AdaptiveLuGre>(m, "AdaptiveLuGre", "Seed 001 adaptive LuGre compensator.");
+  m.def("_adaptive_lugre", [](py::handle params) {
+    return Compensator<estimate::AdaptiveLuGre>{estimate::AdaptiveLuGre(
+        read_fields<estimate::AdaptiveLuGreParams>(params, "frictionlab.rt.AdaptiveLuGre"))};
+  }, py::arg("params"));
+
+  bind_compensator<control::DahlCompensator>(m, "DahlCompensator", "Dahl model compensator (control/dahl_compensator.hpp).");
+  m.def("_dahl_compensator", [](py::handle params) {
+    return Compensator<control::DahlCompensator>{control::DahlCompensator(
+        read_fields<control::DahlCompensatorParams>(params, "frictionlab.rt.DahlCompensator"))};
+  }, py::arg("params"));
+}
+
+}  // namespace frictionlab::python
