@@ -9,7 +9,9 @@
 3. `replay` over 10^5 samples against the same C++ loop without Python (`_loop_ns` below: the
    replay with arrays converted once, i.e. the C++ step cost, measured by timing replays of two
    lengths and taking the difference, so the fixed Python overhead cancels).
-Each figure is the median of --reps repetitions; the load average is printed beside them.
+Each figure is the median of --reps repetitions of CPU time (time.process_time: everything runs
+on the calling thread, and CPU time is less disturbed than wall time on a shared machine); the
+load average is printed beside them.
 """
 import argparse
 import os
@@ -23,9 +25,9 @@ from frictionlab import friction, rt
 def median_time(fn, reps):
     times = []
     for _ in range(reps):
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         fn()
-        times.append(time.perf_counter() - t0)
+        times.append(time.process_time() - t0)
     return float(np.median(times))
 
 
@@ -53,10 +55,21 @@ def main():
 
     np.testing.assert_allclose(friction.steady_force(m, v), numpy_stribeck(), rtol=1e-12, atol=1e-14)
     np.testing.assert_allclose(friction.steady_force(lm, v), numpy_lugre(), rtol=1e-12, atol=1e-14)
-    print(f"\n## steady_force over {a.n:.0e} velocities (median of {a.reps})")
+    print(f"\n## steady_force over {a.n:.0e} velocities (CPU time, median of {a.reps})")
+    print(f"numpy alone on the same array: np.exp {median_time(lambda: np.exp(-np.abs(v)), a.reps) * 1e3:.1f} ms, "
+          f"np.abs(v) ** 1.5 {median_time(lambda: np.abs(v) ** 1.5, a.reps) * 1e3:.1f} ms, "
+          f"np.sign {median_time(lambda: np.sign(v), a.reps) * 1e3:.1f} ms, v * 0.3 "
+          f"{median_time(lambda: v * 0.3, a.reps) * 1e3:.1f} ms\n")
     print("| model | frictionlab [ms] | numpy formula [ms] | ratio |")
     print("|---|---|---|---|")
-    for name, model, ref in (("stribeck (Eq. 4, gamma 1.5)", m, numpy_stribeck), ("lugre (steady)", lm, numpy_lugre)):
+    cv = friction.coulomb_viscous(coulomb=1.2, viscous=0.3)
+
+    def numpy_cv():
+        return 1.2 * np.sign(v) + 0.3 * v
+
+    np.testing.assert_allclose(friction.steady_force(cv, v), numpy_cv(), rtol=1e-15, atol=0)
+    for name, model, ref in (("coulomb_viscous", cv, numpy_cv), ("stribeck (Eq. 4, gamma 1.5)", m, numpy_stribeck),
+                             ("lugre (steady)", lm, numpy_lugre)):
         ours = median_time(lambda: friction.steady_force(model, v), a.reps)
         theirs = median_time(ref, a.reps)
         print(f"| {name} | {ours * 1e3:.1f} | {theirs * 1e3:.1f} | {theirs / ours:.1f}x |")

@@ -27,6 +27,41 @@ Model make_model(py::handle spec) {
   return read_fields<Model>(spec, "frictionlab.friction.Model", m);
 }
 
+// out[i] = friction::steady_force(m, v[i], t) bit for bit, with the level λ(t) and the model's
+// kind resolved once instead of per element (the per-kind functions are the ones
+// friction::steady_force calls; test_friction.py compares against it for every model). A new
+// Kind without a case here fails to compile (-Wswitch, warnings are errors).
+void steady_force_array(const Model& m, const double* v, double* out, std::size_t n, double t) noexcept {
+  const double level = m.level.at(t);
+  switch (m.kind) {
+    case friction::Kind::kNone:
+      for (std::size_t i = 0; i < n; ++i) out[i] = 0.0;
+      break;
+    case friction::Kind::kCoulombViscous:
+      for (std::size_t i = 0; i < n; ++i) out[i] = friction::force(m.coulomb_viscous, v[i], level);
+      break;
+    case friction::Kind::kStribeck:
+      for (std::size_t i = 0; i < n; ++i) out[i] = friction::force(m.stribeck, v[i], level);
+      break;
+    case friction::Kind::kDahl:
+      for (std::size_t i = 0; i < n; ++i) out[i] = friction::target(m.dahl, v[i], level);
+      break;
+    case friction::Kind::kLuGre:
+      for (std::size_t i = 0; i < n; ++i) out[i] = friction::steady_force(m.lugre, v[i], level);
+      break;
+    case friction::Kind::kDahlClassic:
+      for (std::size_t i = 0; i < n; ++i) out[i] = friction::steady_force(m.dahl_classic, v[i], level);
+      break;
+    case friction::Kind::kGms:
+      for (std::size_t i = 0; i < n; ++i) out[i] = friction::steady_force(m.gms, v[i], level);
+      break;
+  }
+  // NaN in, NaN out, for every model (the scalar functions leave NaN undefined: sgn(NaN) = 0
+  // would give a Dahl curve's 0 N).
+  for (std::size_t i = 0; i < n; ++i)
+    if (std::isnan(v[i])) out[i] = v[i];
+}
+
 py::array_t<double> steady_force(const Model& m, py::handle v, double t) {
   if (!std::isfinite(t)) throw InvalidParameter(fmt::format("t must be finite, got {}", t));
   const DoubleArray in = as_doubles(v, "v");
@@ -37,10 +72,7 @@ py::array_t<double> steady_force(const Model& m, py::handle v, double t) {
   const auto n = static_cast<std::size_t>(in.size());
   {
     py::gil_scoped_release nogil;
-    // NaN in, NaN out, for every model (the scalar functions leave NaN undefined: sgn(NaN) = 0
-    // would give a Dahl curve's 0 N); every other value goes to the scalar C++ unchanged.
-    for (std::size_t i = 0; i < n; ++i)
-      dst[i] = std::isnan(src[i]) ? src[i] : friction::steady_force(m, src[i], t);
+    steady_force_array(m, src, dst, n, t);
   }
   return out;
 }
@@ -102,6 +134,9 @@ void bind_friction(py::module_& m) {
       .def_property_readonly("parameters",
                              [](const Model& x) { return json_to_python(scenario::detail::to_json(x).dump()); });
   m.def("_steady_force", &steady_force, py::arg("model"), py::arg("v"), py::arg("t") = 0.0);
+  // The scalar C++ function itself, for the tests' bit-for-bit comparison with the array form.
+  m.def("_steady_force_scalar", [](const Model& x, double v, double t) { return friction::steady_force(x, v, t); },
+        py::arg("model"), py::arg("v"), py::arg("t") = 0.0);
   m.def("_response", &response, py::arg("model"), py::arg("t"), py::arg("v"), py::arg("state0") = py::none());
 }
 

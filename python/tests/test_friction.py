@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 import frictionlab as fl
+from frictionlab import _frictionlab as _core
 from frictionlab import friction
 
 MODELS = {
@@ -33,8 +34,9 @@ def test_vectorised_equals_scalar_bit_for_bit(kind):
     v = velocities()
     out = friction.steady_force(m, v, t=0.3)
     assert out.dtype == np.float64 and out.shape == v.shape
-    scalar = np.array([friction.steady_force(m, float(x), t=0.3) for x in v])
+    scalar = np.array([_core.friction._steady_force_scalar(m, float(x), 0.3) for x in v])  # the C++ scalar
     assert out.tobytes() == scalar.tobytes()
+    assert np.array([friction.steady_force(m, float(x), t=0.3) for x in v]).tobytes() == scalar.tobytes()
     if kind != "none":
         assert np.any(out != 0.0)
 
