@@ -115,7 +115,7 @@ TEST(Architecture, LibraryIncludesPointDownTheLayers) {
 
 TEST(Architecture, StudiesAndAppsUsePublicHeadersOnly) {
   int checked = 0;
-  for (const fs::path& dir : {kRoot / "studies", kRoot / "apps", kRoot / "examples"}) {
+  for (const fs::path& dir : {kRoot / "studies", kRoot / "apps", kRoot / "examples", kRoot / "python"}) {
     for (const auto& file : files_under(dir)) {
       for (const auto& inc : includes_of(file)) {
         if (inc.angle) continue;
