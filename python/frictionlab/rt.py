@@ -34,15 +34,21 @@ def Pid(params: Optional[Mapping[str, Any]] = None, **fields: Any):
 
 
 def FrictionKf(order: int = 2, inertia: float = 1.0, damping: float = 0.0,
-               params: Optional[Mapping[str, Any]] = None, **fields: Any):
+               params: Optional[Mapping[str, Any]] = None, body: Optional[Mapping[str, float]] = None,
+               **fields: Any):
     """Seed 001 KF friction estimator of Gauss-Markov order 1-3 over a rigid body of inertia J
-    [kg m^2] and damping B [N m s/rad]: step(period, angle=, applied_torque=, ...);
-    replay(period, angle=, applied_torque=) -> friction_estimate, kf_velocity, kf_friction_std,
-    status. applied_torque[k] is the torque that acted over the period before sample k."""
-    makers = {1: _core.rt._friction_kf1, 2: _core.rt._friction_kf2, 3: _core.rt._friction_kf3}
-    if order not in makers:
+    [kg m^2] and damping B [N m s/rad], or, with ``body={motor_inertia, load_inertia,
+    motor_damping, mesh_damping, mesh_stiffness}``, over the gear train (Eqs. 10-13; the angle is
+    the load's): step(period, angle=, applied_torque=, ...); replay(period, angle=,
+    applied_torque=) -> friction_estimate, kf_velocity, kf_friction_std, status.
+    applied_torque[k] is the torque that acted over the period before sample k."""
+    if order not in (1, 2, 3) or isinstance(order, bool):
         raise _core.InvalidParameter(f"order must be 1, 2 or 3, got {order!r}")
-    return makers[order](float(inertia), float(damping), _params(params, fields))
+    if body is not None:
+        make = getattr(_core.rt, f"_friction_kf_two_body{order}")
+        return make(dict(body), _params(params, fields))
+    make = getattr(_core.rt, f"_friction_kf{order}")
+    return make(float(inertia), float(damping), _params(params, fields))
 
 
 def AdaptiveDahlEstimator(inertia: float = 1.0, damping: float = 0.0, params: Optional[Mapping[str, Any]] = None,

@@ -173,11 +173,46 @@ estimate::RigidBody rigid_body(double inertia, double damping) {
   return {inertia, damping};
 }
 
-template <int Order>
-Compensator<estimate::FrictionKf<estimate::RigidBody, Order>> make_kf(double inertia, double damping, py::handle params) {
+// The gear train of seed 001 Eqs. 10-13: motor and load inertias [kg m^2], dampings [N m s/rad],
+// mesh stiffness [N m/rad].
+estimate::TwoBody two_body(py::handle d) {
+  estimate::TwoBody b;
+  double* fields[] = {&b.motor_inertia, &b.load_inertia, &b.motor_damping, &b.mesh_damping, &b.mesh_stiffness};
+  const char* names[] = {"motor_inertia", "load_inertia", "motor_damping", "mesh_damping", "mesh_stiffness"};
+  const auto dict = py::reinterpret_borrow<py::dict>(d);
+  for (auto item : dict) {
+    const auto key = py::str(item.first).cast<std::string>();
+    bool known = false;
+    for (int i = 0; i < 5; ++i) known = known || key == names[i];
+    if (!known)
+      throw InvalidParameter(fmt::format("body.{}: unknown key (allowed: motor_inertia, load_inertia, motor_damping, "
+                                         "mesh_damping, mesh_stiffness)", key));
+  }
+  for (int i = 0; i < 5; ++i) {
+    if (!dict.contains(names[i])) throw InvalidParameter(fmt::format("body.{} is required", names[i]));
+    const double x = dict[names[i]].cast<double>();
+    const bool positive = i == 0 || i == 1 || i == 4;
+    if (!std::isfinite(x) || (positive ? !(x > 0.0) : !(x >= 0.0)))
+      throw InvalidParameter(fmt::format("body.{} must be {}, got {}", names[i], positive ? "> 0" : ">= 0", x));
+    *fields[i] = x;
+  }
+  return b;
+}
+
+// A KF over a rigid body (inertia, damping) or, when `body` is a dict, over the gear train.
+template <class Body, int Order>
+Compensator<estimate::FrictionKf<Body, Order>> make_kf_on(const Body& body, py::handle params) {
   auto p = read_fields<estimate::FrictionKfParams>(params, "frictionlab.rt.FrictionKf");
   p.order = Order;
-  return {estimate::FrictionKf<estimate::RigidBody, Order>(rigid_body(inertia, damping), p)};
+  return {estimate::FrictionKf<Body, Order>(body, p)};
+}
+template <int Order>
+Compensator<estimate::FrictionKf<estimate::RigidBody, Order>> make_kf(double inertia, double damping, py::handle params) {
+  return make_kf_on<estimate::RigidBody, Order>(rigid_body(inertia, damping), params);
+}
+template <int Order>
+Compensator<estimate::FrictionKf<estimate::TwoBody, Order>> make_kf_two_body(py::dict body, py::handle params) {
+  return make_kf_on<estimate::TwoBody, Order>(two_body(body), params);
 }
 
 // ---- the disturbance observer (seed 000 Eq. 3) -------------------------------------------------
@@ -271,6 +306,12 @@ void bind_rt(py::module_& m) {
   m.def("_friction_kf1", &make_kf<1>, py::arg("inertia"), py::arg("damping"), py::arg("params"));
   m.def("_friction_kf2", &make_kf<2>, py::arg("inertia"), py::arg("damping"), py::arg("params"));
   m.def("_friction_kf3", &make_kf<3>, py::arg("inertia"), py::arg("damping"), py::arg("params"));
+  bind_compensator<estimate::FrictionKf<estimate::TwoBody, 1>>(m, "_FrictionKfTwoBody1", "KF estimator, gear train, order 1");
+  bind_compensator<estimate::FrictionKf<estimate::TwoBody, 2>>(m, "_FrictionKfTwoBody2", "KF estimator, gear train, order 2");
+  bind_compensator<estimate::FrictionKf<estimate::TwoBody, 3>>(m, "_FrictionKfTwoBody3", "KF estimator, gear train, order 3");
+  m.def("_friction_kf_two_body1", &make_kf_two_body<1>, py::arg("body"), py::arg("params"));
+  m.def("_friction_kf_two_body2", &make_kf_two_body<2>, py::arg("body"), py::arg("params"));
+  m.def("_friction_kf_two_body3", &make_kf_two_body<3>, py::arg("body"), py::arg("params"));
 
   using ADahl = estimate::AdaptiveDahl<estimate::RigidBody>;
   bind_compensator<ADahl>(m, "AdaptiveDahl", "Seed 001 adaptive Dahl estimator over a rigid body.");

@@ -50,6 +50,25 @@ def test_kalman_replay_reproduces_the_in_loop_estimate_bit_for_bit(order):
     assert out["kf_velocity"].tobytes() == tr["kf_velocity"].tobytes()
 
 
+@pytest.mark.parametrize("order", [1, 3])
+def test_two_body_kalman_replay_reproduces_the_gear_train_run(order):
+    r = fl.run("ekbf_sim", set={"loop.duration": 0.3, "compensator.type": "kf", "compensator.kf.order": order})
+    assert r.ok, r.message
+    tr, p = r.trace, r.parameters
+    assert p["compensator"]["model_inertia_scale"] == 1.0 and p["loop"]["io_delay_samples"] == 0
+    body = {k: p["plant"][k] for k in ("motor_inertia", "load_inertia", "motor_damping", "mesh_damping",
+                                      "mesh_stiffness")}
+    kf = rt.FrictionKf(order, body=body, params=p["compensator"]["kf"])
+    applied = np.concatenate([[0.0], tr["u"][:-1]])
+    out = kf.replay(p["loop"]["control_period"], t=tr["t"], angle=tr["measured_theta"], applied_torque=applied)
+    assert np.any(tr["friction_estimate"] != 0.0)
+    assert out["friction_estimate"].tobytes() == tr["friction_estimate"].tobytes()
+    with pytest.raises(ValueError):
+        rt.FrictionKf(order, body=dict(body, mesh_stiffness=-1.0))
+    with pytest.raises(ValueError):
+        rt.FrictionKf(order, body=dict(body, spring=1.0))
+
+
 def test_step_objects_validate_and_report_status():
     with pytest.raises(ValueError) as e:
         rt.DisturbanceObserver(k_v=-1.0)
