@@ -62,6 +62,15 @@ def AdaptiveLuGreCompensator(params: Optional[Mapping[str, Any]] = None, **field
     return _core.rt._adaptive_lugre(_params(params, fields))
 
 
+def SmcContouring(params: Optional[Mapping[str, Any]] = None, path: Optional[Mapping[str, Any]] = None,
+                  **fields: Any):
+    """Seed 000 SMC / ASMC contouring controller (the `controller.smc` fields of a feeddrive
+    scenario) on a path (its `reference` fields): step(t, q_x, q_y, v_x, v_y, period,
+    include_viscous=True) -> status, .force [N]; replay(period, t=, q_x=, q_y=, v_x=, v_y=) ->
+    f_c_x, f_c_y, S_t, S_n, K_c_t, K_c_n, e_tr, e_nr, status."""
+    return _core.rt.SmcContouring(_params(params, fields), dict(path or {}))
+
+
 def DahlCompensator(params: Optional[Mapping[str, Any]] = None, **fields: Any):
     """Dahl model compensator (control/dahl_compensator.hpp)."""
     return _core.rt._dahl_compensator(_params(params, fields))

@@ -1,5 +1,5 @@
 # Typing stubs for frictionlab.rt. Status: 0 ok, 1 limited, -1 invalid input, -2 numerical failure.
-from typing import Any, Dict, Mapping, Optional
+from typing import Any, Dict, Mapping, Optional, Tuple
 
 import numpy as np
 import numpy.typing as npt
@@ -44,3 +44,16 @@ def AdaptiveDahlEstimator(inertia: float = ..., damping: float = ..., params: Op
                           **fields: Any) -> _Compensator: ...
 def AdaptiveLuGreCompensator(params: Optional[Mapping[str, Any]] = ..., **fields: Any) -> _Compensator: ...
 def DahlCompensator(params: Optional[Mapping[str, Any]] = ..., **fields: Any) -> _Compensator: ...
+
+class _SmcContouring:
+    force: Tuple[float, float]
+    """f_c [N]"""
+    state: Dict[str, float]
+    def step(self, t: float, q_x: float, q_y: float, v_x: float, v_y: float, period: float,
+             include_viscous: bool = ...) -> int: ...
+    def reset(self) -> None: ...
+    def replay(self, period: float, include_viscous: bool = ..., **arrays: npt.ArrayLike) -> _Arrays:
+        """Arrays t [s], q_x, q_y [m], v_x, v_y [m/s]."""
+
+def SmcContouring(params: Optional[Mapping[str, Any]] = ..., path: Optional[Mapping[str, Any]] = ...,
+                  **fields: Any) -> _SmcContouring: ...

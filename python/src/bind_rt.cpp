@@ -17,6 +17,7 @@
 #include "bindings.hpp"
 #include "frictionlab/control/dahl_compensator.hpp"
 #include "frictionlab/control/pid.hpp"
+#include "frictionlab/control/smc_contouring.hpp"
 #include "frictionlab/control/static_compensator.hpp"
 #include "frictionlab/core/error.hpp"
 #include "frictionlab/estimate/adaptive_dahl.hpp"
@@ -257,9 +258,78 @@ struct PidObject {
   }
 };
 
+// ---- SMC / ASMC contouring controller (seed 000 Eqs. 13-19) on a path --------------------------
+struct Smc {
+  control::SmcContouring smc;
+  path::PathParams path;
+  Eigen::Vector2d force = Eigen::Vector2d::Zero();
+  int step(double t, double q_x, double q_y, double v_x, double v_y, double period, bool include_viscous) {
+    check_period(period);
+    return static_cast<int>(
+        smc.step(path, t, Eigen::Vector2d(q_x, q_y), Eigen::Vector2d(v_x, v_y), period, include_viscous, force));
+  }
+  py::dict state() const {
+    const auto& st = smc.state();
+    py::dict d;
+    d["e_tm"] = st.e(0);
+    d["e_nm"] = st.e(1);
+    d["e_tr"] = st.e_tr;
+    d["e_nr"] = st.e_nr;
+    d["S_t"] = st.sliding(0);
+    d["S_n"] = st.sliding(1);
+    d["K_c_t"] = st.gain(0);
+    d["K_c_n"] = st.gain(1);
+    d["f_c_x"] = st.force(0);
+    d["f_c_y"] = st.force(1);
+    d["t_shift"] = st.t_shift;
+    return d;
+  }
+  // Arrays t [s], q_x, q_y [m] (measured), v_x, v_y [m/s]; t defaults to k * period.
+  py::dict replay(double period, bool include_viscous, const py::kwargs& kw) {
+    check_period(period);
+    const Inputs in = gather(kw, {"t", "q_x", "q_y", "v_x", "v_y"}, {"q_x", "q_y", "v_x", "v_y"}, "SmcContouring");
+    Outputs out({"f_c_x", "f_c_y", "S_t", "S_n", "K_c_t", "K_c_n", "e_tr", "e_nr", "status"}, in.n);
+    const bool has_t = kw.contains("t");
+    {
+      py::gil_scoped_release nogil;
+      bool failed = false;
+      for (std::size_t k = 0; k < in.n; ++k) {
+        const double t = has_t ? in[0][k] : static_cast<double>(k) * period;
+        const Status st = failed ? Status::kInvalidInput
+                                 : smc.step(path, t, Eigen::Vector2d(in[1][k], in[2][k]),
+                                            Eigen::Vector2d(in[3][k], in[4][k]), period, include_viscous, force);
+        failed = failed || !ok(st);
+        const auto& s = smc.state();
+        const double v[8] = {s.force(0), s.force(1), s.sliding(0), s.sliding(1), s.gain(0), s.gain(1), s.e_tr, s.e_nr};
+        for (std::size_t i = 0; i < 8; ++i) out.data[i][k] = failed ? std::numeric_limits<double>::quiet_NaN() : v[i];
+        out.data[8][k] = static_cast<double>(static_cast<int>(st));
+      }
+    }
+    return out.dict();
+  }
+};
+
 }  // namespace
 
 void bind_rt(py::module_& m) {
+  py::class_<Smc>(m, "SmcContouring",
+                  "Seed 000 SMC / ASMC contouring controller (control/smc_contouring.hpp) on a reference path.")
+      .def(py::init([](py::handle params, py::handle path) {
+             auto p = read_fields<control::SmcParams>(params, "frictionlab.rt.SmcContouring");
+             auto q = read_fields<path::PathParams>(path, "frictionlab.rt.SmcContouring.path");
+             return Smc{control::SmcContouring(p), q};
+           }),
+           py::arg("params"), py::arg("path"))
+      .def("step", &Smc::step, py::arg("t"), py::arg("q_x"), py::arg("q_y"), py::arg("v_x"), py::arg("v_y"),
+           py::arg("period"), py::arg("include_viscous") = true,
+           "One period: measured position [m] and velocity [m/s] at time t [s]; returns the status; .force [N].")
+      .def("replay", &Smc::replay, py::arg("period"), py::arg("include_viscous") = true,
+           "Steps over arrays t, q_x, q_y, v_x, v_y; returns f_c_x, f_c_y [N], S_t, S_n, K_c_t, K_c_n, e_tr, e_nr, "
+           "status per sample.")
+      .def("reset", [](Smc& w) { w.smc.reset(); w.force.setZero(); })
+      .def_property_readonly("force", [](const Smc& w) { return std::make_pair(w.force(0), w.force(1)); }, "f_c [N]")
+      .def_property_readonly("state", &Smc::state);
+
   m.def("status_name", [](int s) { return std::string(to_string(static_cast<Status>(s))); }, py::arg("status"));
 
   py::class_<Observer>(m, "DisturbanceObserver",

@@ -28,6 +28,8 @@ def calls():
         yield lambda: kf.replay(1e-3, angle=w)
         yield lambda: rt.Pid(kp=w)
         yield lambda: rt.static_compensation({"model": w}, 0.1, 0.1)
+        yield lambda: rt.SmcContouring({"gain": w}, path={"radius": w})
+        yield lambda: rt.SmcContouring().replay(1e-3, q_x=w, q_y=w, v_x=w, v_y=w)
 
 
 def test_every_hostile_call_raises_or_returns():
@@ -38,7 +40,7 @@ def test_every_hostile_call_raises_or_returns():
             call()
         except (ValueError, TypeError, RuntimeError, OSError):
             pass
-    assert count == 14 * len(WEIRD)
+    assert count == 16 * len(WEIRD)
 
 
 def test_run_refuses_non_finite_overrides_naming_the_key():

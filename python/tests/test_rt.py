@@ -69,6 +69,21 @@ def test_two_body_kalman_replay_reproduces_the_gear_train_run(order):
         rt.FrictionKf(order, body=dict(body, spring=1.0))
 
 
+@pytest.mark.parametrize("adaptive", [False, True])
+def test_smc_replay_reproduces_the_feed_drive_run(adaptive):
+    r = fl.run("feeddrive_circle", set={"loop.duration": 1.0, "controller.smc.adaptive": adaptive})
+    assert r.ok, r.message
+    tr, p = r.trace, r.parameters
+    assert p["controller"]["friction_compensation"] is False  # so C q_dot stays in the SMC law
+    smc = rt.SmcContouring(p["controller"]["smc"], path=p["reference"])
+    out = smc.replay(p["loop"]["control_period"], t=tr["t"], q_x=tr["measured_q_x"], q_y=tr["measured_q_y"],
+                     v_x=tr["v_meas_x"], v_y=tr["v_meas_y"])
+    assert np.all(out["status"] >= 0)
+    for name in ("f_c_x", "f_c_y", "S_t", "K_c_t", "e_tr", "e_nr"):
+        assert out[name].tobytes() == tr[name].tobytes(), name
+    assert np.any(np.diff(tr["K_c_t"]) != 0.0) == adaptive  # ASMC adapts its gain, SMC does not
+
+
 def test_step_objects_validate_and_report_status():
     with pytest.raises(ValueError) as e:
         rt.DisturbanceObserver(k_v=-1.0)
