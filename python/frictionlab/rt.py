@@ -1,7 +1,9 @@
 """Step objects of the real-time classes (frictionlab::rt), for teaching, prototyping and replaying
 logs. ``status = obj.step(...)`` advances one sample (0 ok, 1 limited, < 0 error: status_name);
 ``obj.replay(period, **arrays)`` runs the same C++ loop over whole arrays, the GIL released, and
-returns a dict of arrays. Parameters are the scenario files' fields (same names, ranges, messages).
+returns a dict of arrays. A replay continues from the object's current state (a new object, or
+reset(), starts fresh); after an error status the remaining samples are NaN. Parameters are the
+scenario files' fields (same names, ranges, messages).
 """
 from __future__ import annotations
 

@@ -55,26 +55,29 @@ Inputs gather(const py::kwargs& kw, const std::vector<std::string>& names, const
       throw InvalidParameter(fmt::format("{}.replay: unknown array '{}' (allowed: {})", what, key, allowed));
     }
   }
-  Inputs in;
-  bool have_n = false;
   for (const auto& r : required)
     if (!kw.contains(r)) throw InvalidParameter(fmt::format("{}.replay needs the array '{}'", what, r));
+  Inputs in;
+  std::vector<bool> given;
+  bool have_n = false;
   for (const auto& n : names) {
-    if (!kw.contains(n)) continue;
-    DoubleArray a = as_vector(kw[py::str(n)], n);
-    if (have_n && static_cast<std::size_t>(a.size()) != in.n)
-      throw InvalidParameter(fmt::format("{}.replay: array '{}' has {} samples, expected {}", what, n, a.size(), in.n));
-    in.n = static_cast<std::size_t>(a.size());
+    given.push_back(kw.contains(n));
+    if (!given.back()) {
+      in.arrays.emplace_back();
+      continue;
+    }
+    in.arrays.push_back(as_vector(kw[py::str(n)], n));
+    const auto size = static_cast<std::size_t>(in.arrays.back().size());
+    if (have_n && size != in.n)
+      throw InvalidParameter(fmt::format("{}.replay: array '{}' has {} samples, expected {}", what, n, size, in.n));
+    in.n = size;
     have_n = true;
   }
-  for (const auto& n : names) {
-    if (kw.contains(n)) {
-      in.arrays.push_back(as_vector(kw[py::str(n)], n));
-    } else {
-      py::array_t<double> z = new_array({static_cast<py::ssize_t>(in.n)});
-      std::fill(z.mutable_data(), z.mutable_data() + in.n, 0.0);
-      in.arrays.push_back(DoubleArray(z));
-    }
+  for (std::size_t i = 0; i < names.size(); ++i) {  // absent arrays are zeros
+    if (given[i]) continue;
+    py::array_t<double> z = new_array({static_cast<py::ssize_t>(in.n)});
+    std::fill(z.mutable_data(), z.mutable_data() + in.n, 0.0);
+    in.arrays[i] = DoubleArray(z);
   }
   return in;
 }
