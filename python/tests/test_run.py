@@ -186,3 +186,21 @@ def test_reproduce_jobs_2_equals_jobs_1(tmp_path):
         assert filecmp.cmp(outs[0] / f, outs[1] / f, shallow=False), f
     with pytest.raises(ValueError):
         fl.reproduce(["core-lugre-ff"], jobs=0, out=tmp_path / "bad")
+
+
+def test_the_gil_is_released_during_a_run():
+    started, done = threading.Event(), threading.Event()
+
+    def work():
+        started.set()
+        fl.run(SCENARIO, set={"loop.duration": 40.0})  # about 0.4 s of C++
+        done.set()
+
+    th = threading.Thread(target=work)
+    th.start()
+    started.wait()
+    spins = 0
+    while not done.is_set():  # the main thread runs during the run only if the run lets go of the GIL
+        spins += 1
+    th.join()
+    assert spins > 10000, f"the main thread ran {spins} iterations during the run"
