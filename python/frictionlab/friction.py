@@ -56,6 +56,15 @@ def steady_force(m: Union[Model, Mapping[str, Any]], v: Any, t: float = 0.0) -> 
     return out
 
 
+def level(m: Union[Model, Mapping[str, Any]], t: Any) -> Any:
+    """The model's level schedule λ(t) [-] at times t [s] (any shape): max(0, offset + amplitude
+    sin(2π frequency_Hz t + phase)), the factor on the friction levels."""
+    out = _core.friction._level(model(m), t)
+    if _np.ndim(t) == 0 and not isinstance(t, _np.ndarray):
+        return float(out)
+    return out
+
+
 def response(m: Union[Model, Mapping[str, Any]], t: Any, v: Any, state0: Any = None) -> dict:
     """Advances the model's internal states along a velocity history.
 

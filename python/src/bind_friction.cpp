@@ -134,6 +134,19 @@ void bind_friction(py::module_& m) {
       .def_property_readonly("parameters",
                              [](const Model& x) { return json_to_python(scenario::detail::to_json(x).dump()); });
   m.def("_steady_force", &steady_force, py::arg("model"), py::arg("v"), py::arg("t") = 0.0);
+  m.def(
+      "_level",
+      [](const Model& x, py::handle t) {
+        const DoubleArray in = as_doubles(t, "t");
+        py::array_t<double> out = new_array(std::vector<py::ssize_t>(in.shape(), in.shape() + in.ndim()));
+        const double* src = in.data();
+        double* dst = out.mutable_data();
+        const auto n = static_cast<std::size_t>(in.size());
+        py::gil_scoped_release nogil;
+        for (std::size_t i = 0; i < n; ++i) dst[i] = x.level.at(src[i]);
+        return out;
+      },
+      py::arg("model"), py::arg("t"));
   // The scalar C++ function itself, for the tests' bit-for-bit comparison with the array form.
   m.def("_steady_force_scalar", [](const Model& x, double v, double t) { return friction::steady_force(x, v, t); },
         py::arg("model"), py::arg("v"), py::arg("t") = 0.0);

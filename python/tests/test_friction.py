@@ -124,3 +124,16 @@ def test_response_of_lugre_reaches_the_steady_curve():
         friction.response(m, [0.0, 1.0], [1.0])
     with pytest.raises(ValueError):
         friction.response(m, [0.0, 1.0], [1.0, np.nan])
+
+
+def test_level_schedule():
+    m = MODELS["lugre"]  # offset 1, amplitude 0.3, 0.5 Hz
+    t = np.linspace(0, 4, 101)
+    np.testing.assert_allclose(friction.level(m, t), np.maximum(0, 1.0 + 0.3 * np.sin(2 * np.pi * 0.5 * t)),
+                               rtol=1e-15, atol=1e-15)
+    assert friction.level(MODELS["stribeck"], 3.0) == 1.0
+    low = friction.coulomb_viscous(coulomb=1.0, level={"offset": 0.1, "amplitude": 0.5, "frequency_Hz": 1.0})
+    assert friction.level(low, 0.75) == 0.0  # clamped at zero
+    # steady_force at time t uses that level: Coulomb + viscous scales its Coulomb part by it
+    np.testing.assert_array_equal(friction.steady_force(low, np.array([0.5]), t=0.25),
+                                  np.array([friction.level(low, 0.25) * 1.0 * 1.0]))
