@@ -67,6 +67,9 @@ def test_trace_is_a_read_only_view_that_outlives_the_result():
     t = r.trace["t"]
     copy = t.copy()
     assert not t.flags.owndata and not t.flags.writeable
+    # every access views the same memory (the recorder's column), no copy
+    assert r.trace["t"].__array_interface__["data"][0] == t.__array_interface__["data"][0]
+    assert t.base is not None and not isinstance(t.base, np.ndarray)  # owned by the C++ result's capsule
     with pytest.raises(ValueError):
         t[0] = 1.0
     del r
