@@ -21,16 +21,22 @@ def cli_run(cli, tmp_path, scenario, sets):
     out = tmp_path / "cli"
     args = [cli, "run", scenario, "--quiet", "--out", str(out)]
     for k, v in sets.items():
-        args += ["--set", f"{k}={v!r}" if isinstance(v, float) else f"{k}={v}"]
+        text = repr(v) if isinstance(v, float) else ("true" if v is True else "false" if v is False else str(v))
+        args += ["--set", f"{k}={text}"]
     done = subprocess.run(args, capture_output=True, text=True)
     return done, out
 
 
-def test_metrics_equal_summary_json_bit_for_bit(cli, tmp_path):
-    done, out = cli_run(cli, tmp_path, SCENARIO, SETS)
+CASES = [(SCENARIO, SETS), ("ekbf_rig", {"loop.duration": 1.0, "compensator.type": "kf"}),
+         ("feeddrive_circle", {"loop.duration": 1.0, "controller.smc.adaptive": True})]
+
+
+@pytest.mark.parametrize("scenario,sets", CASES)
+def test_metrics_equal_summary_json_bit_for_bit(cli, tmp_path, scenario, sets):
+    done, out = cli_run(cli, tmp_path, scenario, sets)
     assert done.returncode == 0, done.stderr
     summary = json.loads((out / "summary.json").read_text())
-    r = fl.run(SCENARIO, set=SETS)
+    r = fl.run(scenario, set=sets)
     assert r.ok, r.message
     assert summary["metrics"], "the scenario declares metrics"
     assert set(r.metrics) == set(summary["metrics"])
@@ -46,13 +52,14 @@ def test_metrics_equal_summary_json_bit_for_bit(cli, tmp_path):
     assert r.record == record
 
 
-def test_trace_equals_trace_csv(cli, tmp_path):
-    done, out = cli_run(cli, tmp_path, SCENARIO, SETS)
+@pytest.mark.parametrize("scenario,sets", CASES)
+def test_trace_equals_trace_csv(cli, tmp_path, scenario, sets):
+    done, out = cli_run(cli, tmp_path, scenario, sets)
     assert done.returncode == 0, done.stderr
     with open(out / "trace.csv", newline="") as fh:
         rows = list(csv.reader(fh))
     header, body = rows[0], rows[1:]
-    r = fl.run(SCENARIO, set=SETS)
+    r = fl.run(scenario, set=sets)
     assert len(header) == len(r.trace) and len(body) == r.samples > 10
     for c, label in enumerate(header):
         name = label.split(" [")[0]
