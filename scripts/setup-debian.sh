@@ -16,6 +16,8 @@ packages=(
   gnuplot-nox            # PNG and SVG figures
   python3-numpy python3-scipy  # the scipy peer baseline in bench/
   time                   # GNU /usr/bin/time: wall time and peak memory in scripts/performance.py
+  libsqlite3-dev         # sweep databases
+  libopenmpi-dev openmpi-bin   # sweep over MPI ranks (optional at build time: found or not)
 )
 missing=()
 for p in "${packages[@]}"; do

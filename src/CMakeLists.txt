@@ -8,6 +8,7 @@
 #   frictionlab::identify  identify    constant-velocity experiment, fits (Ceres)
 #   frictionlab::scenario  scenario    YAML scenarios, field-list visitors, kind registry
 #   frictionlab::study     study       the study runner and report builder
+#   frictionlab::sweep     sweep       parameter studies and Monte Carlo into SQLite; MPI when found
 #   frictionlab::frictionlab           all of them
 set(FRICTIONLAB_INCLUDE_DIRS $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
     $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
@@ -58,8 +59,17 @@ frictionlab_layer(identify AREAS identify PUBLIC frictionlab::sim PRIVATE Ceres:
 frictionlab_layer(scenario AREAS scenario PUBLIC frictionlab::sim frictionlab::report yaml-cpp
                   nlohmann_json::nlohmann_json)
 frictionlab_layer(study AREAS study PUBLIC frictionlab::scenario)
+find_package(SQLite3 REQUIRED)
+find_package(MPI COMPONENTS CXX)
+frictionlab_layer(sweep AREAS sweep PUBLIC frictionlab::study PRIVATE SQLite::SQLite3 fmt::fmt)
+set(FRICTIONLAB_SWEEP_MPI OFF PARENT_SCOPE)
+if(MPI_CXX_FOUND)
+  target_link_libraries(frictionlab_sweep PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(frictionlab_sweep PRIVATE FRICTIONLAB_HAVE_MPI=1)
+  set(FRICTIONLAB_SWEEP_MPI ON PARENT_SCOPE)
+endif()
 
 add_library(frictionlab INTERFACE)
 target_link_libraries(frictionlab INTERFACE frictionlab::rt frictionlab::io frictionlab::sim frictionlab::report
-                      frictionlab::identify frictionlab::scenario frictionlab::study)
+                      frictionlab::identify frictionlab::scenario frictionlab::study frictionlab::sweep)
 add_library(frictionlab::frictionlab ALIAS frictionlab)

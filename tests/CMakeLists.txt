@@ -69,3 +69,10 @@ target_compile_features(frictionlab_rt_headers_standalone PRIVATE cxx_std_20)
 add_test(NAME rt_headers_standalone
          COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target frictionlab_rt_headers_standalone)
 set_tests_properties(rt_headers_standalone PROPERTIES LABELS integration)
+
+# The sweep verb end to end (threads, shards, MPI when built with it, kills and resumes).
+target_compile_definitions(test_sweep PRIVATE FRICTIONLAB_CLI="$<TARGET_FILE:frictionlab_cli>")
+if(FRICTIONLAB_SWEEP_MPI AND MPIEXEC_EXECUTABLE)
+  target_compile_definitions(test_sweep PRIVATE FRICTIONLAB_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()
+add_dependencies(test_sweep frictionlab_cli)

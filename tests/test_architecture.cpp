@@ -22,7 +22,8 @@ const fs::path kRoot = FRICTIONLAB_SOURCE_DIR;
 const std::map<std::string, std::string> kLayerOf{
     {"core", "rt"},          {"friction", "rt"}, {"plant", "rt"},      {"path", "rt"},          {"contour", "rt"},
     {"estimate", "rt"},      {"control", "rt"},  {"io", "io"},         {"sim", "sim"},          {"metrics", "sim"},
-    {"report", "report"},    {"identify", "identify"}, {"scenario", "scenario"}, {"study", "study"}};
+    {"report", "report"},    {"identify", "identify"}, {"scenario", "scenario"}, {"study", "study"},
+    {"sweep", "sweep"}};
 
 // Which layers each layer may include (itself included).
 const std::map<std::string, std::set<std::string>> kMayUse{
@@ -33,6 +34,7 @@ const std::map<std::string, std::set<std::string>> kMayUse{
     {"identify", {"rt", "io", "sim", "identify"}},
     {"scenario", {"rt", "io", "sim", "report", "scenario"}},
     {"study", {"rt", "io", "sim", "report", "scenario", "study"}},
+    {"sweep", {"rt", "io", "sim", "report", "scenario", "study", "sweep"}},
 };
 
 struct Include {

@@ -17,6 +17,7 @@ struct Command {
 Command add_run(CLI::App& app);         // run.cpp: one scenario
 Command add_reproduce(CLI::App& app);   // reproduce.cpp: the studies
 Command add_identify(CLI::App& app);    // identify.cpp: the Eq. 4 fit of a CSV log
+Command add_sweep(CLI::App& app);       // sweep.cpp: parameter studies, Monte Carlo, merge/status/export/report
 std::vector<Command> add_info(CLI::App& app);  // info.cpp: list, describe
 
 }  // namespace frictionlab::cli

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   for (auto& c : cli::add_info(app)) commands.push_back(std::move(c));
   commands.push_back(cli::add_reproduce(app));
   commands.push_back(cli::add_identify(app));
+  commands.push_back(cli::add_sweep(app));
 
   try {
     app.parse(argc, argv);

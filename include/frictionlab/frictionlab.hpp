@@ -18,4 +18,8 @@
 #include "frictionlab/identify/stribeck_fit.hpp"
 #include "frictionlab/scenario/kind.hpp"
 #include "frictionlab/scenario/scenario.hpp"
+#include "frictionlab/study/pool.hpp"
 #include "frictionlab/study/study.hpp"
+#include "frictionlab/sweep/spec.hpp"
+#include "frictionlab/sweep/store.hpp"
+#include "frictionlab/sweep/sweep.hpp"

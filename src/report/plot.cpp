@@ -34,7 +34,22 @@ std::string datablocks(const Figure& f, std::size_t max_points) {
                                                 se.label, se.x.size(), se.y.size()));
       const std::size_t step = std::max<std::size_t>(1, (se.x.size() + max_points - 1) / max_points);
       s += fmt::format("$d{}_{} << EOD\n", p, i);
+      if (se.style == "band" && (se.y_low.size() != se.x.size() || se.y_high.size() != se.x.size()))
+        throw std::invalid_argument(fmt::format("figure '{}': band '{}' needs y_low and y_high for each x", f.title, se.label));
+      if (se.style == "image" && se.z.size() != se.x.size())
+        throw std::invalid_argument(fmt::format("figure '{}': image '{}' needs one z per (x, y)", f.title, se.label));
       for (std::size_t k = 0; k < se.x.size(); k += step) {
+        if (se.style == "band") {
+          if (std::isfinite(se.x[k]) && std::isfinite(se.y_low[k]) && std::isfinite(se.y_high[k]))
+            s += fmt::format("{} {} {}\n", se.x[k], se.y_low[k], se.y_high[k]);
+          else
+            s += "\n";
+          continue;
+        }
+        if (se.style == "image") {  // every cell, NaN where unknown (drawn blank)
+          s += fmt::format("{} {} {}\n", se.x[k], se.y[k], std::isfinite(se.z[k]) ? fmt::format("{}", se.z[k]) : "NaN");
+          continue;
+        }
         if (!std::isfinite(se.x[k]) || !std::isfinite(se.y[k])) {
           s += "\n";  // a gap
           continue;
@@ -62,6 +77,7 @@ std::string script(const Figure& f, const std::string& terminal, const std::stri
     const Panel& pa = f.panels[p];
     s += fmt::format("set title {}\nset xlabel {}\nset ylabel {}\n", quote(pa.title), quote(pa.xlabel), quote(pa.ylabel));
     s += pa.log_y ? "set logscale y\n" : "unset logscale y\n";
+    s += pa.log_x ? "set logscale x\n" : "unset logscale x\n";
     s += pa.equal_axes ? "set size ratio -1\n" : "set size noratio\n";
     if (!pa.x_tick_labels.empty()) {
       s += "set xtics (";
@@ -71,6 +87,15 @@ std::string script(const Figure& f, const std::string& terminal, const std::stri
     } else {
       s += "set xtics autofreq\nset autoscale x\n";
     }
+    if (!pa.y_tick_labels.empty()) {
+      s += "set ytics (";
+      for (std::size_t i = 0; i < pa.y_tick_labels.size(); ++i)
+        s += fmt::format("{}{} {}", i ? ", " : "", quote(pa.y_tick_labels[i]), i);
+      s += fmt::format(")\nset yrange [-0.5:{}]\n", static_cast<double>(pa.y_tick_labels.size()) - 0.5);
+    } else {
+      s += "set ytics autofreq\nset autoscale y\n";
+    }
+    s += fmt::format("set cblabel {}\n", quote(pa.zlabel));
     if (pa.series.empty()) {
       s += "set key off\nplot NaN notitle\nset key on\n";
       continue;
@@ -78,6 +103,15 @@ std::string script(const Figure& f, const std::string& terminal, const std::stri
     s += "plot ";
     for (std::size_t i = 0; i < pa.series.size(); ++i) {
       const Series& se = pa.series[i];
+      if (se.style == "band") {
+        s += fmt::format("{}$d{}_{} using 1:2:3 with filledcurves fs transparent solid 0.25 noborder title {}", i ? ", " : "",
+                         p, i, quote(se.label));
+        continue;
+      }
+      if (se.style == "image") {
+        s += fmt::format("{}$d{}_{} using 1:2:3 with image title {}", i ? ", " : "", p, i, quote(se.label));
+        continue;
+      }
       const std::string style = se.style == "errorbars" ? "yerrorbars" : se.style;
       s += fmt::format("{}$d{}_{} using 1:2{} with {} lw 1.5 title {}", i ? ", " : "", p, i,
                        se.style == "errorbars" ? ":3" : "", style, quote(se.label));

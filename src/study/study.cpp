@@ -15,6 +15,7 @@
 
 #include "frictionlab/core/error.hpp"
 #include "frictionlab/io/files.hpp"
+#include "frictionlab/study/pool.hpp"
 #include "frictionlab/version.hpp"
 
 namespace frictionlab::study {
@@ -242,34 +243,21 @@ int reproduce(const std::vector<std::string>& names, const Options& options) {
   std::condition_variable study_done;
   std::size_t finished = 0;
   bool reporting = false;  // the progress line waits while a report prints on stdout
-  std::atomic<std::size_t> next{0};
   const auto t0 = std::chrono::steady_clock::now();
-  auto worker = [&] {
-    for (std::size_t i = next++; i < tasks.size(); i = next++) {
-      Planned& p = planned[tasks[i].study];
-      run_case(p, tasks[i].index, options, p.results[tasks[i].index]);
-      std::lock_guard<std::mutex> lock(mutex);
-      ++finished;
-      if (progress && !reporting) {
-        std::fprintf(stderr, "\r%zu/%zu cases (%.1f s)", finished, tasks.size(),
-                     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-        std::fflush(stderr);
-      }
-      if (--p.remaining == 0) study_done.notify_one();
+  auto task = [&](std::size_t i) {
+    Planned& p = planned[tasks[i].study];
+    run_case(p, tasks[i].index, options, p.results[tasks[i].index]);
+    std::lock_guard<std::mutex> lock(mutex);
+    ++finished;
+    if (progress && !reporting) {
+      std::fprintf(stderr, "\r%zu/%zu cases (%.1f s)", finished, tasks.size(),
+                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      std::fflush(stderr);
     }
+    if (--p.remaining == 0) study_done.notify_one();
   };
-  std::vector<std::thread> pool;
-  struct JoinPool {  // joins the workers however this function is left
-    std::vector<std::thread>& pool;
-    std::atomic<std::size_t>& next;
-    std::size_t end;
-    ~JoinPool() {
-      next = end;  // no new cases after an exception (in a report, or starting a thread)
-      for (auto& th : pool) th.join();
-    }
-  } join{pool, next, tasks.size()};
-  const std::size_t threads = std::min(static_cast<std::size_t>(options.jobs), std::max<std::size_t>(tasks.size(), 1));
-  for (std::size_t t = 0; t < threads; ++t) pool.emplace_back(worker);
+  // Leaving by an exception (in a report) cancels the cases not started and joins the threads.
+  TaskPool pool(tasks.size(), options.jobs, task);
 
   // Reports in study order, each as soon as its cases are done, while later cases still run.
   int status = 0;

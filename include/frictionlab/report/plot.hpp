@@ -11,8 +11,10 @@ struct Series {
   std::string label;
   std::vector<double> x;
   std::vector<double> y;
-  std::string style = "lines";  // gnuplot style: lines, points, linespoints, boxes, errorbars
+  std::string style = "lines";  // gnuplot style: lines, points, linespoints, boxes, errorbars, band, image
   std::vector<double> y_error;  // with style "errorbars": half-width of each bar
+  std::vector<double> y_low, y_high;  // with style "band": the shaded spread between them at each x (y unused)
+  std::vector<double> z;        // with style "image": a heat map, one cell per (x[k], y[k]) on a regular grid
 };
 
 struct Panel {
@@ -21,8 +23,11 @@ struct Panel {
   std::string ylabel;
   std::vector<Series> series;
   bool log_y = false;
+  bool log_x = false;
   bool equal_axes = false;  // x and y on the same scale (path plots)
   std::vector<std::string> x_tick_labels;  // categorical x axis: x = 0, 1, 2, ... get these labels
+  std::vector<std::string> y_tick_labels;  // categorical y axis, likewise
+  std::string zlabel;                      // colour bar label of an "image" series
 };
 
 struct Figure {

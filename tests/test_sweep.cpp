@@ -1,0 +1,326 @@
+// `frictionlab sweep` end to end: the same table from every engine, crash and resume, refusals,
+// bad specs; and the library's case numbering.
+#include <gtest/gtest.h>
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "frictionlab/core/error.hpp"
+#include "frictionlab/sweep/spec.hpp"
+#include "studies/builtin.hpp"
+
+extern char** environ;
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int status;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Starts a program from an argument vector (no shell), stdout and stderr to files.
+pid_t spawn(const std::vector<std::string>& argv, const fs::path& out, const fs::path& err) {
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  pid_t pid = -1;
+  const int rc = posix_spawnp(&pid, args[0], &fa, nullptr, args.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  EXPECT_EQ(rc, 0) << "cannot start " << argv[0];
+  return pid;
+}
+
+int wait_status(pid_t pid) {
+  int st = 0;
+  waitpid(pid, &st, 0);
+  return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+}
+
+Result run(std::vector<std::string> argv, const fs::path& dir) {
+  fs::create_directories(dir);
+  const pid_t pid = spawn(argv, dir / "stdout.txt", dir / "stderr.txt");
+  const int st = wait_status(pid);
+  return {st, slurp(dir / "stdout.txt"), slurp(dir / "stderr.txt")};
+}
+
+Result cli(std::vector<std::string> args, const fs::path& dir) {
+  args.insert(args.begin(), FRICTIONLAB_CLI);
+  return run(args, dir);
+}
+
+fs::path scratch(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("frictionlab_test_sweep_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p;
+}
+
+// A tiny sweep: 2 x 3 grid, 2 random draws, 2 seeds = 24 cases of a 0.05 s mass under PID.
+const char* kTiny = R"(base:
+  scenario: mass_lugre_pid
+  set: {loop.duration: DURATION, loop.sensor.noise_std: 1.0e-6}
+grid:
+  feedforward.friction: [false, true]
+  plant.friction.lugre.coulomb: {from: 0.5, to: 2.0, count: 3, scale: log}
+random:
+  plant.inertia: {dist: uniform, low: 0.8, high: 1.2}
+samples: 2
+seeds: 2
+seed: 7
+metrics: [rms_error_m, max_error_m]
+)";
+
+fs::path write_spec(const fs::path& dir, const std::string& name, double duration, const std::string& extra = "") {
+  std::string text = kTiny;
+  text.replace(text.find("DURATION"), 8, std::to_string(duration));
+  std::ofstream(dir / name) << text << extra;
+  return dir / name;
+}
+
+// The metrics table: the export without wall time, host and rank (which differ between runs).
+std::string table(const fs::path& db, const fs::path& dir) {
+  const fs::path csv = dir / ("table_" + db.filename().string() + ".csv");
+  const Result r = cli({"sweep", "export", db.string(), "--csv", csv.string()}, dir / "export");
+  EXPECT_EQ(r.status, 0) << r.err;
+  std::istringstream in(slurp(csv));
+  std::string line, out;
+  while (std::getline(in, line)) {
+    for (int k = 0; k < 3; ++k) line.resize(line.rfind(','));
+    out += line + "\n";
+  }
+  return out;
+}
+
+std::size_t lines(const std::string& s) {
+  std::size_t n = 0;
+  for (char c : s) n += c == '\n';
+  return n;
+}
+
+std::string status_of(const fs::path& db, const fs::path& dir) {
+  const Result r = cli({"sweep", "status", db.string()}, dir / "status");
+  EXPECT_EQ(r.status, 0) << r.err;
+  return r.out;
+}
+
+// Cases stored so far, -1 while the database is not readable yet (being created).
+int stored(const fs::path& db, const fs::path& dir) {
+  if (!fs::exists(db)) return -1;
+  const Result r = cli({"sweep", "status", db.string()}, dir / "probe");
+  const auto at = r.out.find("done       ");
+  if (r.status != 0 || at == std::string::npos) return -1;
+  return std::stoi(r.out.substr(at + 11));
+}
+
+}  // namespace
+
+TEST(SweepSpec, CaseSeedsAndValuesDependOnlyOnRootSeedAndIndex) {
+  frictionlab::studies::register_all();
+  const fs::path dir = scratch("spec");
+  const auto spec = frictionlab::sweep::load_spec(write_spec(dir, "s.yaml", 0.05).string());
+  ASSERT_EQ(spec.case_count(), 24u);
+  std::set<std::uint64_t> seeds;
+  for (std::size_t i = 0; i < spec.case_count(); ++i) {
+    const auto a = frictionlab::sweep::make_case(spec, i), b = frictionlab::sweep::make_case(spec, i);
+    EXPECT_EQ(a.seed, b.seed);
+    EXPECT_EQ(a.values, b.values);
+    EXPECT_EQ(a.seed, frictionlab::sweep::case_seed(7, i));
+    seeds.insert(a.seed);
+  }
+  EXPECT_EQ(seeds.size(), 24u);
+  // Index 0..3 share grid point 0: samples 0 and 1 draw different inertias, seeds share them.
+  const auto c0 = frictionlab::sweep::make_case(spec, 0), c1 = frictionlab::sweep::make_case(spec, 1),
+             c2 = frictionlab::sweep::make_case(spec, 2);
+  EXPECT_EQ(c0.values.at(2), c1.values.at(2));
+  EXPECT_NE(c0.values.at(2), c2.values.at(2));
+  EXPECT_EQ(c0.values.at(1).second, "0.5");
+  EXPECT_EQ(frictionlab::sweep::make_case(spec, 23).values.at(1).second, "2");
+  const double inertia = std::stod(c2.values.at(2).second);
+  EXPECT_GE(inertia, 0.8);
+  EXPECT_LE(inertia, 1.2);
+  fs::remove_all(dir);
+}
+
+TEST(Sweep, BadSpecsExitTwoNamingFileLineKeyAndWriteNothing) {
+  const fs::path dir = scratch("bad");
+  struct Bad {
+    std::string name, text, expect;
+  };
+  const std::vector<Bad> bad{
+      {"unknown_key.yaml", "base: mass_lugre_pid\ngrid:\n  pid.kp: [1, 2]\nsamplez: 3\n", "unknown_key.yaml:4: samplez is not a key"},
+      {"empty_grid.yaml", "base: mass_lugre_pid\ngrid: {}\n", "empty_grid.yaml:2: grid is empty"},
+      {"count0.yaml", "base: mass_lugre_pid\ngrid:\n  pid.kp: {from: 1, to: 2, count: 0}\n",
+       "count0.yaml:3: grid.pid.kp.count must be in [1, 1000000], got 0"},
+      {"reversed.yaml", "base: mass_lugre_pid\nrandom:\n  plant.inertia: {dist: uniform, low: 2, high: 1}\nsamples: 2\n",
+       "reversed.yaml:3: random.plant.inertia bounds reversed"},
+      {"not_field.yaml", "base: mass_lugre_pid\ngrid:\n  plant.inertai: [1, 2]\n", "not_field.yaml:3: grid.plant.inertai"},
+      {"bad_value.yaml", "base: mass_lugre_pid\ngrid:\n  plant.inertia: [1, -2]\n", "bad_value.yaml:3: grid.plant.inertia = -2"},
+      {"bad_metric.yaml", "base: mass_lugre_pid\nmetrics: [rms_error_m, rms_eror]\n", "bad_metric.yaml:2: metrics[1]"},
+  };
+  for (const auto& b : bad) {
+    std::ofstream(dir / b.name) << b.text;
+    const fs::path db = dir / (b.name + ".sqlite");
+    const Result r = cli({"sweep", (dir / b.name).string(), "--db", db.string()}, dir / "run");
+    EXPECT_EQ(r.status, 2) << b.name << ": " << r.err;
+    EXPECT_NE(r.err.find(b.expect), std::string::npos) << b.name << ": " << r.err;
+    EXPECT_FALSE(fs::exists(db)) << b.name;
+    EXPECT_FALSE(fs::exists(db.string() + ".lock")) << b.name;
+  }
+  fs::remove_all(dir);
+}
+
+TEST(Sweep, JobsShardsAndMpiGiveTheSameTable) {
+  const fs::path dir = scratch("engines");
+  const fs::path spec = write_spec(dir, "s.yaml", 0.05);
+  Result r = cli({"sweep", spec.string(), "--db", (dir / "j1.sqlite").string(), "--jobs", "1"}, dir / "j1");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string t1 = table(dir / "j1.sqlite", dir);
+  ASSERT_EQ(lines(t1), 25u) << t1;  // header + 24 cases
+  EXPECT_EQ(t1.find(",failed,"), std::string::npos) << t1;
+
+  r = cli({"sweep", spec.string(), "--db", (dir / "j2.sqlite").string(), "--jobs", "2"}, dir / "j2");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(table(dir / "j2.sqlite", dir), t1);
+
+  std::vector<std::string> merge{"sweep", "merge"};
+  for (int i = 0; i < 3; ++i) {
+    const fs::path db = dir / ("shard" + std::to_string(i) + ".sqlite");
+    r = cli({"sweep", spec.string(), "--db", db.string(), "--shard", std::to_string(i) + "/3"}, dir / "shard");
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(status_of(db, dir).find("done       8\n"), std::string::npos);
+    merge.push_back(db.string());
+  }
+  merge.insert(merge.end(), {"--db", (dir / "merged.sqlite").string()});
+  r = cli(merge, dir / "merge");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(table(dir / "merged.sqlite", dir), t1);
+  // Merging again changes nothing (idempotent inserts).
+  r = cli(merge, dir / "merge");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("0 new case(s)"), std::string::npos) << r.out;
+  EXPECT_EQ(table(dir / "merged.sqlite", dir), t1);
+
+#ifdef FRICTIONLAB_MPIEXEC
+  if (std::getenv("FRICTIONLAB_SANITIZED") == nullptr) {  // OpenMPI's own allocations are not ours to sanitize
+    setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
+    setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
+    setenv("OMPI_MCA_rmaps_base_oversubscribe", "1", 1);
+    r = run({FRICTIONLAB_MPIEXEC, "-n", "3", FRICTIONLAB_CLI, "sweep", spec.string(), "--db", (dir / "mpi.sqlite").string()},
+            dir / "mpi");
+    ASSERT_EQ(r.status, 0) << r.err << r.out;
+    const std::string tm = table(dir / "mpi.sqlite", dir);
+    EXPECT_EQ(tm, t1);
+    // Rank 0 only wrote; ranks 1 and 2 ran the cases.
+    const std::string full = slurp(dir / "table_mpi.sqlite.csv");
+    EXPECT_EQ(full.find(",0\n"), std::string::npos) << full;
+  }
+#endif
+  fs::remove_all(dir);
+}
+
+TEST(Sweep, KilledMidRunThenResumedLosesAndDuplicatesNothing) {
+  const fs::path dir = scratch("kill");
+  const fs::path spec = write_spec(dir, "s.yaml", 0.4);
+  Result r = cli({"sweep", spec.string(), "--db", (dir / "ref.sqlite").string(), "--jobs", "2"}, dir / "ref");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string ref = table(dir / "ref.sqlite", dir);
+  for (int sig : {SIGTERM, SIGKILL}) {
+    const fs::path db = dir / (std::string(sig == SIGTERM ? "term" : "kill") + ".sqlite");
+    const pid_t pid = spawn({FRICTIONLAB_CLI, "sweep", spec.string(), "--db", db.string(), "--jobs", "2"}, dir / "o.txt",
+                            dir / "e.txt");
+    // Wait until some cases are stored, then kill it mid-run.
+    for (int k = 0; k < 400 && stored(db, dir) < 1; ++k) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    kill(pid, sig);
+    const int st = wait_status(pid);
+    const std::string before = status_of(db, dir);
+    EXPECT_NE(before.find("integrity  ok"), std::string::npos) << before;
+    if (sig == SIGTERM) {
+      EXPECT_EQ(st, 128 + SIGTERM) << slurp(dir / "e.txt");
+      EXPECT_NE(slurp(dir / "e.txt").find("stopped by signal 15"), std::string::npos) << slurp(dir / "e.txt");
+    } else {
+      EXPECT_EQ(st, 128 + SIGKILL);
+    }
+    EXPECT_EQ(before.find("to do      0\n"), std::string::npos) << "killed too late to test resume: " << before;
+    r = cli({"sweep", spec.string(), "--db", db.string(), "--jobs", "2"}, dir / "resume");
+    ASSERT_EQ(r.status, 0) << r.err;
+    const std::string after = status_of(db, dir);
+    EXPECT_NE(after.find("integrity  ok"), std::string::npos) << after;
+    EXPECT_NE(after.find("done       24\n"), std::string::npos) << after;
+    EXPECT_EQ(table(db, dir), ref);
+  }
+  fs::remove_all(dir);
+}
+
+TEST(Sweep, SecondWriterOtherSpecAndOtherShardsAreRefused) {
+  const fs::path dir = scratch("refuse");
+  const fs::path spec = write_spec(dir, "s.yaml", 0.4);
+  const fs::path db = dir / "a.sqlite";
+  // A second sweep while the first one writes.
+  const pid_t pid = spawn({FRICTIONLAB_CLI, "sweep", spec.string(), "--db", db.string(), "--jobs", "1"}, dir / "o.txt", dir / "e.txt");
+  for (int k = 0; k < 400 && !fs::exists(db); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  Result r = cli({"sweep", spec.string(), "--db", db.string()}, dir / "second");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("is being written by another sweep process"), std::string::npos) << r.err;
+  kill(pid, SIGTERM);
+  wait_status(pid);
+
+  // A changed spec on the same database.
+  const fs::path other = write_spec(dir, "other.yaml", 0.05);
+  r = cli({"sweep", other.string(), "--db", db.string()}, dir / "changed");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("belongs to another sweep"), std::string::npos) << r.err;
+  // Another shard of the same spec.
+  r = cli({"sweep", spec.string(), "--db", db.string(), "--shard", "1/2"}, dir / "shard");
+  EXPECT_EQ(r.status, 2) << r.err;
+
+  // Shards of different specs are not merged; nothing is written.
+  r = cli({"sweep", other.string(), "--db", (dir / "o0.sqlite").string(), "--shard", "0/2"}, dir / "o0");
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = cli({"sweep", "merge", db.string(), (dir / "o0.sqlite").string(), "--db", (dir / "m.sqlite").string()}, dir / "m");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("belongs to another sweep"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "m.sqlite"));
+  fs::remove_all(dir);
+}
+
+TEST(Sweep, FailedCasesAreStoredAndCounted) {
+  const fs::path dir = scratch("failed");
+  // An actuator limit far too small for the largest gain makes the loop diverge there.
+  std::ofstream(dir / "f.yaml") << "base:\n  scenario: mass_lugre_pid\n  set: {loop.duration: 0.05}\n"
+                                   "grid:\n  loop.state_bound: [1.0e6, 1.0e-9]\n";
+  const fs::path db = dir / "f.sqlite";
+  const Result r = cli({"sweep", (dir / "f.yaml").string(), "--db", db.string()}, dir / "run");
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.err.find("1 of 2 cases failed"), std::string::npos) << r.err;
+  const std::string st = status_of(db, dir);
+  EXPECT_NE(st.find("done       1\nfailed     1\nto do      0\n"), std::string::npos) << st;
+  const Result rep = cli({"sweep", "report", db.string(), "--out", (dir / "report").string()}, dir / "rep");
+  EXPECT_EQ(rep.status, 0) << rep.err;
+  const std::string md = slurp(dir / "report" / "report.md");
+  EXPECT_NE(md.find("**Failed cases**"), std::string::npos) << md;
+  fs::remove_all(dir);
+}
