@@ -625,6 +625,16 @@ against 1 % of the largest x tracking error.
                     [[x["label"], f"{x['rows']} × {x['columns']}", f"{x['maxrss_kB_before_run']/1024:.1f}",
                       f"{x['maxrss_kB']/1024:.1f}"] for x in memory]))
 
+    # ---- sweeps: the same cases through reproduce and every sweep engine (scripts/sweep_bench.py)
+    md.append("\n## Sweeps: `frictionlab sweep`\n")
+    md.append("`/usr/bin/python3 scripts/sweep_bench.py " + a.build + "`: 20 cases of the core study (10 PID gains, with "
+              "and without friction feedforward, 4 s each) by `reproduce` (one process per gain, reports and figures "
+              "included) and by `sweep` into SQLite. *Summed case wall_s* is the cases' own time as the database "
+              "records it; *wall − summed/workers* is what the sweep machinery (start-up, spec validation, dealing, "
+              "SQLite) adds.\n")
+    bench = subprocess.run([sys.executable, os.path.join(ROOT, "scripts", "sweep_bench.py"), a.build],
+                           capture_output=True, text=True)
+    md.append(bench.stdout if bench.returncode == 0 else "sweep_bench.py failed: " + bench.stderr[-400:] + "\n")
     md.append("\n## Where a target is missed, why, and what would close it\n")
     md.append(ANALYSIS(rows, rt_cpu, wp_by_case, flat_ratios, worst_comp, speedup, all_wall, all_rss, whole,
                        sweep_by_study))

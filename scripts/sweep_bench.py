@@ -32,11 +32,12 @@ def timed(argv):
     return time.monotonic() - t
 
 
+load0 = os.getloadavg()[0]
 with tempfile.TemporaryDirectory() as work:
     spec = os.path.join(work, "bench.yaml")
     with open(spec, "w") as f:
         f.write("base: mass_lugre_pid\ngrid:\n  pid.kp: [%s]\n  feedforward.friction: [false, true]\n"
-                "metrics: [rms_error_m, max_error_m]\n" % ", ".join(str(k) for k in gains))
+                "metrics: [rms_error_m, max_abs_error_m]\n" % ", ".join(str(k) for k in gains))
     reference = {}
     t_repro = 0.0
     for k in gains:
@@ -44,19 +45,25 @@ with tempfile.TemporaryDirectory() as work:
         t_repro += timed([cli, "reproduce", "core-lugre-ff", "--set", "pid.kp=%d" % k, "--jobs", "1", "--quiet", "--out", out])
         with open(os.path.join(out, "core-lugre-ff", "results.json")) as f:
             for c in json.load(f)["cases"]:
-                reference[(float(k), c["case"] == "pid_friction_ff")] = (c["metrics"]["rms_error_m"], c["metrics"]["max_error_m"])
-    print("engine      wall [s]  cases/s  summed case wall_s [s]  sweep overhead")
-    print("reproduce   %8.2f  %7.2f  (10 processes x 2 cases, reports and figures included)" % (t_repro, 20 / t_repro))
-    runs = [("jobs 1", [], ["--jobs", "1"]), ("jobs 2", [], ["--jobs", "2"]),
-            ("mpirun -n 3", ["mpirun", "-n", "3"], [])]
-    for label, prefix, opts in runs:
-        db = os.path.join(work, label.replace(" ", "_") + ".sqlite")
+                reference[(float(k), c["case"] == "pid_friction_ff")] = (c["metrics"]["rms_error_m"], c["metrics"]["max_abs_error_m"])
+    rows = []
+    rows.append("| `reproduce core-lugre-ff --set pid.kp=K`, 10 processes | 1 | %.2f | %.2f | — | — | (reference) |"
+                % (t_repro, 20 / t_repro))
+    runs = [("`sweep --jobs 1`", [], ["--jobs", "1"], 1), ("`sweep --jobs 2`", [], ["--jobs", "2"], 2),
+            ("`mpirun -n 3 frictionlab sweep`", ["mpirun", "-n", "3"], [], 2)]
+    for label, prefix, opts, workers in runs:
+        db = os.path.join(work, "db%d.sqlite" % len(rows))
         wall = timed(prefix + [cli, "sweep", spec, "--db", db, "--quiet"] + opts)
         con = sqlite3.connect(db)
         n, summed = con.execute("SELECT count(*), sum(wall_s) FROM cases").fetchone()
-        rows = con.execute('SELECT "pid.kp", "feedforward.friction", rms_error_m, max_error_m FROM wide').fetchall()
-        same = all(reference[(float(kp), ff == "true")] == (rms, mx) for kp, ff, rms, mx in rows) and len(rows) == 20
-        workers = 2 if label != "jobs 1" else 1
+        got = con.execute('SELECT "pid.kp", "feedforward.friction", rms_error_m, max_abs_error_m FROM wide').fetchall()
+        same = len(got) == 20 and all(reference[(float(kp), ff == "true")] == (rms, mx) for kp, ff, rms, mx in got)
         overhead = wall - summed / workers
-        print("%-11s %8.2f  %7.2f  %22.2f  %+.2f s (%+.1f %%)  metrics identical to reproduce: %s"
-              % (label, wall, n / wall, summed, overhead, 100 * overhead / wall, same))
+        rows.append("| %s | %d | %.2f | %.2f | %.2f | %+.2f s (%+.1f %%) | %s |"
+                    % (label, workers, wall, n / wall, summed, overhead, 100 * overhead / wall,
+                       "identical" if same else "**differ**"))
+    print("| engine | workers | wall [s] | cases/s | summed case wall_s [s] | wall − summed/workers | metrics vs reproduce |")
+    print("|---|---|---|---|---|---|---|")
+    print("\n".join(rows))
+    print()
+    print("Load average before / after: %.1f / %.1f (2 cores)." % (load0, os.getloadavg()[0]))

@@ -16,6 +16,8 @@
 #include <sstream>
 #include <thread>
 
+#include <fmt/format.h>
+
 #include "frictionlab/core/error.hpp"
 #include "frictionlab/sweep/spec.hpp"
 #include "studies/builtin.hpp"
@@ -73,7 +75,7 @@ Result cli(std::vector<std::string> args, const fs::path& dir) {
 }
 
 fs::path scratch(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("frictionlab_test_sweep_" + name + "_" + std::to_string(::getpid()));
+  const fs::path p = fs::temp_directory_path() / fmt::format("frictionlab_test_sweep_{}_{}", name, ::getpid());
   fs::remove_all(p);
   fs::create_directories(p);
   return p;
@@ -91,7 +93,7 @@ random:
 samples: 2
 seeds: 2
 seed: 7
-metrics: [rms_error_m, max_error_m]
+metrics: [rms_error_m, max_abs_error_m]
 )";
 
 fs::path write_spec(const fs::path& dir, const std::string& name, double duration, const std::string& extra = "") {
@@ -103,7 +105,7 @@ fs::path write_spec(const fs::path& dir, const std::string& name, double duratio
 
 // The metrics table: the export without wall time, host and rank (which differ between runs).
 std::string table(const fs::path& db, const fs::path& dir) {
-  const fs::path csv = dir / ("table_" + db.filename().string() + ".csv");
+  const fs::path csv = dir / fmt::format("table_{}.csv", db.filename().string());
   const Result r = cli({"sweep", "export", db.string(), "--csv", csv.string()}, dir / "export");
   EXPECT_EQ(r.status, 0) << r.err;
   std::istringstream in(slurp(csv));
@@ -208,7 +210,7 @@ TEST(Sweep, JobsShardsAndMpiGiveTheSameTable) {
 
   std::vector<std::string> merge{"sweep", "merge"};
   for (int i = 0; i < 3; ++i) {
-    const fs::path db = dir / ("shard" + std::to_string(i) + ".sqlite");
+    const fs::path db = dir / fmt::format("shard{}.sqlite", i);
     r = cli({"sweep", spec.string(), "--db", db.string(), "--shard", std::to_string(i) + "/3"}, dir / "shard");
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_NE(status_of(db, dir).find("done       8\n"), std::string::npos);

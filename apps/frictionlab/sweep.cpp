@@ -72,7 +72,7 @@ int run_sweep(const Args& a) {
     const sweep::RunSummary s = sweep::mpi_available() ? sweep::run_mpi(spec, o) : sweep::run_threads(spec, o);
     if (rank != 0) return 0;
     std::cerr << fmt::format("sweep {}: {} cases{}: {} run now, {} stored before, {} failed, {} to do\n", a.db, s.total,
-                             o.shard.count > 1 ? " in shard " + o.shard.text() : "", s.ran, s.skipped, s.failed, s.remaining);
+                             o.shard.count > 1 ? fmt::format(" in shard {}", o.shard.text()) : std::string(), s.ran, s.skipped, s.failed, s.remaining);
     if (s.interrupted) {
       std::cerr << fmt::format("sweep: stopped by signal {}; rerun the same command to resume\n", static_cast<int>(g_signal));
       return 128 + (g_signal ? static_cast<int>(g_signal) : SIGTERM);

@@ -289,8 +289,8 @@ void export_csv(const fs::path& db, const fs::path& csv) {
   const auto keys = nlohmann::json::parse(s.meta().at("keys")).get<std::vector<std::string>>();
   const auto names = nlohmann::json::parse(s.meta().at("metrics")).get<std::vector<std::string>>();
   std::string out = "idx,seed,status,message";
-  for (const auto& k : keys) out += "," + csv_field(k);
-  for (const auto& n : names) out += "," + csv_field(n);
+  for (const auto& k : keys) out += fmt::format(",{}", csv_field(k));
+  for (const auto& n : names) out += fmt::format(",{}", csv_field(n));
   out += ",wall_s,host,rank\n";
   for (const auto& r : s.rows()) {
     out += fmt::format("{},{},{},{}", r.index, r.seed, r.ok ? "ok" : "failed", csv_field(r.message));
