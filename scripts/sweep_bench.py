@@ -28,7 +28,7 @@ env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIR
 
 def timed(argv):
     t = time.monotonic()
-    subprocess.run(argv, check=True, env=env, stdout=subprocess.DEVNULL)
+    subprocess.run(argv, check=True, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     return time.monotonic() - t
 
 
@@ -62,6 +62,10 @@ with tempfile.TemporaryDirectory() as work:
         rows.append("| %s | %d | %.2f | %.2f | %.2f | %+.2f s (%+.1f %%) | %s |"
                     % (label, workers, wall, n / wall, summed, overhead, 100 * overhead / wall,
                        "identical" if same else "**differ**"))
+    db = os.path.join(work, "db1.sqlite")
+    t_idle = timed([cli, "sweep", spec, "--db", db, "--quiet"])  # every case stored: start-up and validation only
+    rows.append("| `sweep` again on the finished database (start-up, spec validation, nothing to run) | — | %.2f | — | — | — | — |"
+                % t_idle)
     print("| engine | workers | wall [s] | cases/s | summed case wall_s [s] | wall − summed/workers | metrics vs reproduce |")
     print("|---|---|---|---|---|---|---|")
     print("\n".join(rows))

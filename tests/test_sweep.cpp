@@ -226,6 +226,16 @@ TEST(Sweep, JobsShardsAndMpiGiveTheSameTable) {
   EXPECT_NE(r.out.find("0 new case(s)"), std::string::npos) << r.out;
   EXPECT_EQ(table(dir / "merged.sqlite", dir), t1);
 
+  // The report: per-point statistics, and with gnuplot a heat map (two grid axes vary) and lines.
+  r = cli({"sweep", "report", (dir / "merged.sqlite").string(), "--out", (dir / "report").string()}, dir / "report_run");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(lines(slurp(dir / "report" / "points.csv")), 7u);  // header + 6 grid points
+  const std::string md = slurp(dir / "report" / "report.md");
+  EXPECT_NE(md.find("Best (lowest) and worst (highest)"), std::string::npos) << md;
+  if (std::system("gnuplot --version > /dev/null 2>&1") == 0)
+    for (const char* f : {"heat_rms_error_m.svg", "lines_rms_error_m.svg", "heat_max_abs_error_m.png"})
+      EXPECT_TRUE(fs::exists(dir / "report" / f)) << f;
+
 #ifdef FRICTIONLAB_MPIEXEC
   if (std::getenv("FRICTIONLAB_SANITIZED") == nullptr) {  // OpenMPI's own allocations are not ours to sanitize
     setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
@@ -246,7 +256,8 @@ TEST(Sweep, JobsShardsAndMpiGiveTheSameTable) {
 
 TEST(Sweep, KilledMidRunThenResumedLosesAndDuplicatesNothing) {
   const fs::path dir = scratch("kill");
-  const fs::path spec = write_spec(dir, "s.yaml", 0.4);
+  // About 1 s for the 24 cases on two threads (the sanitizers' build is slower by itself).
+  const fs::path spec = write_spec(dir, "s.yaml", std::getenv("FRICTIONLAB_SANITIZED") ? 2.0 : 8.0);
   Result r = cli({"sweep", spec.string(), "--db", (dir / "ref.sqlite").string(), "--jobs", "2"}, dir / "ref");
   ASSERT_EQ(r.status, 0) << r.err;
   const std::string ref = table(dir / "ref.sqlite", dir);
@@ -279,7 +290,7 @@ TEST(Sweep, KilledMidRunThenResumedLosesAndDuplicatesNothing) {
 
 TEST(Sweep, SecondWriterOtherSpecAndOtherShardsAreRefused) {
   const fs::path dir = scratch("refuse");
-  const fs::path spec = write_spec(dir, "s.yaml", 0.4);
+  const fs::path spec = write_spec(dir, "s.yaml", 4.0);
   const fs::path db = dir / "a.sqlite";
   // A second sweep while the first one writes.
   const pid_t pid = spawn({FRICTIONLAB_CLI, "sweep", spec.string(), "--db", db.string(), "--jobs", "1"}, dir / "o.txt", dir / "e.txt");

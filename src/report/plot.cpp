@@ -29,7 +29,7 @@ std::string datablocks(const Figure& f, std::size_t max_points) {
   for (std::size_t p = 0; p < f.panels.size(); ++p) {
     for (std::size_t i = 0; i < f.panels[p].series.size(); ++i) {
       const Series& se = f.panels[p].series[i];
-      if (se.x.size() != se.y.size())
+      if (se.style != "band" && se.x.size() != se.y.size())  // a band draws y_low..y_high, not y
         throw std::invalid_argument(fmt::format("figure '{}': series '{}' has {} x and {} y values", f.title,
                                                 se.label, se.x.size(), se.y.size()));
       const std::size_t step = std::max<std::size_t>(1, (se.x.size() + max_points - 1) / max_points);
