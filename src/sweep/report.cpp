@@ -53,6 +53,25 @@ struct AxisInfo {
 std::string stem_of(const std::string& prefix, const std::string& metric) { return prefix + "_" + metric; }
 
 
+// Text for a figure: gnuplot's enhanced mode reads '_' as a subscript, so it is escaped; long
+// numbers are shortened to 4 significant digits.
+std::string display(const std::string& t) {
+  std::string out;
+  double x = 0;
+  const std::string shown = numeric(t, x) && t.size() > 6 ? fmt::format("{:.4g}", x) : t;
+  for (char c : shown) {
+    if (c == '_') out += '\\';
+    out += c;
+  }
+  return out;
+}
+
+std::vector<std::string> display(const std::vector<std::string>& v) {
+  std::vector<std::string> out;
+  for (const auto& t : v) out.push_back(display(t));
+  return out;
+}
+
 // The point at the given value index of each axis (axes not given at 0: they have one value).
 std::size_t point_at(const std::vector<AxisInfo>& grid, const std::vector<std::size_t>& at) {
   std::size_t p = 0;
@@ -83,7 +102,8 @@ std::string short_key(const std::string& key) {
 
 std::string combo_label(const std::vector<AxisInfo>& grid, const std::vector<std::size_t>& axes, const std::vector<std::size_t>& at) {
   std::string s;
-  for (auto a : axes) s += fmt::format("{}{}={}", s.empty() ? "" : ", ", short_key(grid[a].key), grid[a].values[at[a]]);
+  for (auto a : axes)
+    s += fmt::format("{}{}={}", s.empty() ? "" : ", ", display(short_key(grid[a].key)), display(grid[a].values[at[a]]));
   return s.empty() ? "all" : s;
 }
 
@@ -105,13 +125,13 @@ void figures(study::ReportBuilder& rb, const std::vector<AxisInfo>& grid, const 
   }
   if (line_combos.size() <= 8) {
     report::Panel pa;
-    pa.title = fmt::format("{} against {}", metric, grid[fast].key);
-    pa.xlabel = grid[fast].key;
-    pa.ylabel = metric;
-    if (!all_numeric) pa.x_tick_labels = grid[fast].values;
+    pa.title = fmt::format("{} against {}", display(metric), display(grid[fast].key));
+    pa.xlabel = display(grid[fast].key);
+    pa.ylabel = display(metric);
+    if (!all_numeric) pa.x_tick_labels = display(grid[fast].values);
     if (all_numeric) {  // a log axis for values spread over two decades or more (log ranges)
       const auto [lo, hi] = std::minmax_element(xs.begin(), xs.end());
-      pa.log_x = *lo > 0 && *hi / *lo >= 100;
+      pa.log_x = *lo > 0 && *hi / *lo >= 99.0;
     }
     std::vector<report::Series> lines;
     for (const auto& combo : line_combos) {
@@ -139,7 +159,7 @@ void figures(study::ReportBuilder& rb, const std::vector<AxisInfo>& grid, const 
       lines.push_back(std::move(line));
     }
     for (auto& l : lines) pa.series.push_back(std::move(l));
-    report::Figure f{metric, {pa}, 900, 380};
+    report::Figure f{display(metric), {pa}, 1000, 420};
     rb.figure(stem_of("lines", metric), f,
               fmt::format("{}: mean over each grid point's ok cases with ± one standard deviation{}.", metric,
                           line_combos.size() == 1 ? " and the min–max range" : ""));
@@ -149,7 +169,7 @@ void figures(study::ReportBuilder& rb, const std::vector<AxisInfo>& grid, const 
   const std::vector<std::size_t> slices(varying.begin(), varying.end() - 2);
   const auto slice_combos = combinations(grid, slices);
   if (slice_combos.size() > 4) return;
-  report::Figure f{metric, {}, 760, 420};
+  report::Figure f{display(metric), {}, 760, 420};
   for (const auto& combo : slice_combos) {
     report::Series img;
     img.style = "image";
@@ -163,12 +183,13 @@ void figures(study::ReportBuilder& rb, const std::vector<AxisInfo>& grid, const 
         img.z.push_back(st[point_at(grid, at)][m].mean);
       }
     report::Panel pa;
-    pa.title = slices.empty() ? fmt::format("mean {}", metric) : fmt::format("mean {} at {}", metric, combo_label(grid, slices, combo));
-    pa.xlabel = grid[fast].key;
-    pa.ylabel = grid[slow].key;
-    pa.zlabel = metric;
-    pa.x_tick_labels = grid[fast].values;
-    pa.y_tick_labels = grid[slow].values;
+    pa.title = slices.empty() ? fmt::format("mean {}", display(metric))
+                              : fmt::format("mean {} at {}", display(metric), combo_label(grid, slices, combo));
+    pa.xlabel = display(grid[fast].key);
+    pa.ylabel = display(grid[slow].key);
+    pa.zlabel = display(metric);
+    pa.x_tick_labels = display(grid[fast].values);
+    pa.y_tick_labels = display(grid[slow].values);
     pa.series.push_back(std::move(img));
     f.panels.push_back(std::move(pa));
   }

@@ -230,6 +230,7 @@ std::vector<std::string> range_values(const Ctx& c, const YAML::Node& n, const s
     if (count > 1) {
       const double t = static_cast<double>(i) / static_cast<double>(count - 1);
       x = scale == "lin" ? from + (to - from) * t : std::exp(std::log(from) + (std::log(to) - std::log(from)) * t);
+      if (i == 0) x = from;  // the ends exactly as written
       if (i == count - 1) x = to;
     }
     v.push_back(fmt::format("{}", x));
