@@ -232,9 +232,11 @@ TEST(Sweep, JobsShardsAndMpiGiveTheSameTable) {
   EXPECT_EQ(lines(slurp(dir / "report" / "points.csv")), 7u);  // header + 6 grid points
   const std::string md = slurp(dir / "report" / "report.md");
   EXPECT_NE(md.find("Best (lowest) and worst (highest)"), std::string::npos) << md;
-  if (std::system("gnuplot --version > /dev/null 2>&1") == 0)
-    for (const char* f : {"heat_rms_error_m.svg", "lines_rms_error_m.svg", "heat_max_abs_error_m.png"})
+  if (std::system("gnuplot --version > /dev/null 2>&1") == 0) {
+    for (const char* f : {"heat_rms_error_m.svg", "lines_rms_error_m.svg", "heat_max_abs_error_m.png"}) {
       EXPECT_TRUE(fs::exists(dir / "report" / f)) << f;
+    }
+  }
 
 #ifdef FRICTIONLAB_MPIEXEC
   if (std::getenv("FRICTIONLAB_SANITIZED") == nullptr) {  // OpenMPI's own allocations are not ours to sanitize

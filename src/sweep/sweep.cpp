@@ -211,7 +211,7 @@ RunSummary run_threads(const Spec& spec, const RunOptions& options) {
       bool all_done = false;
       {
         std::unique_lock<std::mutex> l(mutex);
-        ready.wait_for(l, wait, [&] { return queue.size() >= options.batch; });
+        ready.wait_for(l, wait, [&] { return queue.size() >= options.batch || finished == todo.size(); });
         for (auto& r : queue) batch.push_back(std::move(r));
         queue.clear();
         all_done = finished == todo.size() || (stopped() && finished == started);
