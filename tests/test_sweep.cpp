@@ -339,3 +339,32 @@ TEST(Sweep, FailedCasesAreStoredAndCounted) {
   EXPECT_NE(md.find("**Failed cases**"), std::string::npos) << md;
   fs::remove_all(dir);
 }
+
+#ifdef FRICTIONLAB_MPIEXEC
+TEST(Sweep, MpirunStoppedBySigtermThenResumedGivesTheSameTable) {
+  if (std::getenv("FRICTIONLAB_SANITIZED")) GTEST_SKIP() << "OpenMPI is not run under the sanitizers";
+  const fs::path dir = scratch("mpikill");
+  const fs::path spec = write_spec(dir, "s.yaml", 16.0);
+  Result r = cli({"sweep", spec.string(), "--db", (dir / "ref.sqlite").string(), "--jobs", "2"}, dir / "ref");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string ref = table(dir / "ref.sqlite", dir);
+  setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
+  setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
+  setenv("OMPI_MCA_rmaps_base_oversubscribe", "1", 1);
+  const fs::path db = dir / "mpi.sqlite";
+  const std::vector<std::string> cmd{FRICTIONLAB_MPIEXEC, "-n", "3", FRICTIONLAB_CLI, "sweep", spec.string(), "--db", db.string()};
+  const pid_t pid = spawn(cmd, dir / "o.txt", dir / "e.txt");
+  for (int k = 0; k < 1000 && stored(db, dir) < 1; ++k) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  kill(pid, SIGTERM);  // mpirun forwards it to every rank
+  EXPECT_NE(wait_status(pid), 0);
+  const std::string before = status_of(db, dir);
+  EXPECT_NE(before.find("integrity  ok"), std::string::npos) << before;
+  EXPECT_EQ(before.find("to do      0\n"), std::string::npos) << "stopped too late to test resume: " << before;
+  EXPECT_NE(slurp(dir / "e.txt").find("stopped by signal 15"), std::string::npos) << slurp(dir / "e.txt");
+  r = run(cmd, dir / "resume");  // would be refused (exit 2) if a rank of the first run still held the lock
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(status_of(db, dir).find("done       24\n"), std::string::npos);
+  EXPECT_EQ(table(db, dir), ref);
+  fs::remove_all(dir);
+}
+#endif
