@@ -258,8 +258,8 @@ TEST(Sweep, JobsShardsAndMpiGiveTheSameTable) {
 
 TEST(Sweep, KilledMidRunThenResumedLosesAndDuplicatesNothing) {
   const fs::path dir = scratch("kill");
-  // About 1 s for the 24 cases on two threads (the sanitizers' build is slower by itself).
-  const fs::path spec = write_spec(dir, "s.yaml", std::getenv("FRICTIONLAB_SANITIZED") ? 2.0 : 8.0);
+  // About 1.5 s for the 24 cases on two threads (the sanitizers' build is slower by itself).
+  const fs::path spec = write_spec(dir, "s.yaml", std::getenv("FRICTIONLAB_SANITIZED") ? 3.0 : 12.0);
   Result r = cli({"sweep", spec.string(), "--db", (dir / "ref.sqlite").string(), "--jobs", "2"}, dir / "ref");
   ASSERT_EQ(r.status, 0) << r.err;
   const std::string ref = table(dir / "ref.sqlite", dir);
@@ -344,7 +344,7 @@ TEST(Sweep, FailedCasesAreStoredAndCounted) {
 TEST(Sweep, MpirunStoppedBySigtermThenResumedGivesTheSameTable) {
   if (std::getenv("FRICTIONLAB_SANITIZED")) GTEST_SKIP() << "OpenMPI is not run under the sanitizers";
   const fs::path dir = scratch("mpikill");
-  const fs::path spec = write_spec(dir, "s.yaml", 16.0);
+  const fs::path spec = write_spec(dir, "s.yaml", 32.0);  // a few seconds of work: the kill lands mid-run even on a loaded machine
   Result r = cli({"sweep", spec.string(), "--db", (dir / "ref.sqlite").string(), "--jobs", "2"}, dir / "ref");
   ASSERT_EQ(r.status, 0) << r.err;
   const std::string ref = table(dir / "ref.sqlite", dir);
