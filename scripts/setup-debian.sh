@@ -18,6 +18,8 @@ packages=(
   pybind11-dev python3-dev python3-pytest python3-matplotlib python3-venv  # the Python package (python/)
   time                   # GNU /usr/bin/time: wall time and peak memory in scripts/performance.py
   clang                  # libFuzzer target of the CSV reader (tests/fuzz/; skipped without it)
+  libsqlite3-dev         # sweep databases
+  libopenmpi-dev openmpi-bin   # sweep over MPI ranks (optional at build time: found or not)
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -96,3 +96,10 @@ if(FRICTIONLAB_CLANGXX)
            ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/csv_corpus ${CMAKE_CURRENT_BINARY_DIR}/fuzz_csv_new 20000)
   set_tests_properties(fuzz_csv PROPERTIES LABELS fuzz TIMEOUT 120)
 endif()
+
+# The sweep verb end to end (threads, shards, MPI when built with it, kills and resumes).
+target_compile_definitions(test_sweep PRIVATE FRICTIONLAB_CLI="$<TARGET_FILE:frictionlab_cli>")
+if(FRICTIONLAB_SWEEP_MPI AND MPIEXEC_EXECUTABLE)
+  target_compile_definitions(test_sweep PRIVATE FRICTIONLAB_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()
+add_dependencies(test_sweep frictionlab_cli)

@@ -19,6 +19,7 @@ Command add_reproduce(CLI::App& app);   // reproduce.cpp: the studies
 Command add_identify(CLI::App& app);    // identify.cpp: the Eq. 4 fit of a CSV log
 Command add_identify_presliding(CLI::App& identify);  // identify_presliding.cpp: its `presliding` subcommand
 Command add_design(CLI::App& app);      // design.cpp: design-experiment
+Command add_sweep(CLI::App& app);       // sweep.cpp: parameter studies, Monte Carlo, merge/status/export/report
 std::vector<Command> add_info(CLI::App& app);  // info.cpp: list, describe
 
 }  // namespace frictionlab::cli

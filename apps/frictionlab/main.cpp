@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   commands.push_back(cli::add_reproduce(app));
   commands.push_back(cli::add_identify(app));
   commands.push_back(cli::add_design(app));
+  commands.push_back(cli::add_sweep(app));
 
   try {
     app.parse(argc, argv);

@@ -34,12 +34,27 @@ std::string datablocks(const Figure& f, std::size_t max_points) {
   for (std::size_t p = 0; p < f.panels.size(); ++p) {
     for (std::size_t i = 0; i < f.panels[p].series.size(); ++i) {
       const Series& se = f.panels[p].series[i];
-      if (se.x.size() != se.y.size())
+      if (se.style != "band" && se.x.size() != se.y.size())  // a band draws y_low..y_high, not y
         throw std::invalid_argument(fmt::format("figure '{}': series '{}' has {} x and {} y values", f.title,
                                                 se.label, se.x.size(), se.y.size()));
       const std::size_t step = std::max<std::size_t>(1, (se.x.size() + max_points - 1) / max_points);
       s += fmt::format("$d{}_{} << EOD\n", p, i);
+      if (se.style == "band" && (se.y_low.size() != se.x.size() || se.y_high.size() != se.x.size()))
+        throw std::invalid_argument(fmt::format("figure '{}': band '{}' needs y_low and y_high for each x", f.title, se.label));
+      if (se.style == "image" && se.z.size() != se.x.size())
+        throw std::invalid_argument(fmt::format("figure '{}': image '{}' needs one z per (x, y)", f.title, se.label));
       for (std::size_t k = 0; k < se.x.size(); k += step) {
+        if (se.style == "band") {
+          if (std::isfinite(se.x[k]) && std::isfinite(se.y_low[k]) && std::isfinite(se.y_high[k]))
+            s += fmt::format("{} {} {}\n", se.x[k], se.y_low[k], se.y_high[k]);
+          else
+            s += "\n";
+          continue;
+        }
+        if (se.style == "image") {  // every cell, NaN where unknown (drawn blank)
+          s += fmt::format("{} {} {}\n", se.x[k], se.y[k], std::isfinite(se.z[k]) ? fmt::format("{}", se.z[k]) : "NaN");
+          continue;
+        }
         if (!std::isfinite(se.x[k]) || !std::isfinite(se.y[k])) {
           s += "\n";  // a gap
           continue;
@@ -56,9 +71,11 @@ std::string datablocks(const Figure& f, std::size_t max_points) {
 }
 
 bool has_finite_point(const Panel& p) {
-  for (const Series& se : p.series)
-    for (std::size_t k = 0; k < se.x.size() && k < se.y.size(); ++k)
-      if (std::isfinite(se.x[k]) && std::isfinite(se.y[k])) return true;
+  for (const Series& se : p.series) {
+    const std::vector<double>& y = se.style == "band" ? se.y_low : se.y;  // a band has no y of its own
+    for (std::size_t k = 0; k < se.x.size() && k < y.size(); ++k)
+      if (std::isfinite(se.x[k]) && std::isfinite(y[k])) return true;
+  }
   return false;
 }
 
@@ -74,6 +91,7 @@ std::string script(const Figure& f, const std::string& terminal, std::size_t max
     const Panel& pa = f.panels[p];
     s += fmt::format("set title {}\nset xlabel {}\nset ylabel {}\n", quote(pa.title), quote(pa.xlabel), quote(pa.ylabel));
     s += pa.log_y ? "set logscale y\n" : "unset logscale y\n";
+    s += pa.log_x ? "set logscale x\n" : "unset logscale x\n";
     s += pa.equal_axes ? "set size ratio -1\n" : "set size noratio\n";
     if (!pa.x_tick_labels.empty()) {
       s += "set xtics (";
@@ -83,6 +101,15 @@ std::string script(const Figure& f, const std::string& terminal, std::size_t max
     } else {
       s += "set xtics autofreq\nset autoscale x\n";
     }
+    if (!pa.y_tick_labels.empty()) {
+      s += "set ytics (";
+      for (std::size_t i = 0; i < pa.y_tick_labels.size(); ++i)
+        s += fmt::format("{}{} {}", i ? ", " : "", quote(pa.y_tick_labels[i]), i);
+      s += fmt::format(")\nset yrange [-0.5:{}]\n", static_cast<double>(pa.y_tick_labels.size()) - 0.5);
+    } else {
+      s += "set ytics autofreq\nset autoscale y\n";
+    }
+    s += fmt::format("set cblabel {}\n", quote(pa.zlabel));
     if (!has_finite_point(pa)) {  // gnuplot refuses to autoscale nothing ("all points y value undefined")
       s += "unset logscale y\nset label 1 'no finite data' at graph 0.5, 0.5 center\n";
       s += "set xrange [0:1]\nset yrange [0:1]\nplot -1 notitle\nunset label 1\nset autoscale xy\n";
@@ -91,6 +118,15 @@ std::string script(const Figure& f, const std::string& terminal, std::size_t max
     s += "plot ";
     for (std::size_t i = 0; i < pa.series.size(); ++i) {
       const Series& se = pa.series[i];
+      if (se.style == "band") {
+        s += fmt::format("{}$d{}_{} using 1:2:3 with filledcurves fs transparent solid 0.25 noborder title {}", i ? ", " : "",
+                         p, i, quote(se.label));
+        continue;
+      }
+      if (se.style == "image") {
+        s += fmt::format("{}$d{}_{} using 1:2:3 with image title {}", i ? ", " : "", p, i, quote(se.label));
+        continue;
+      }
       const std::string style = se.style == "errorbars" ? "yerrorbars" : se.style;
       s += fmt::format("{}$d{}_{} using 1:2{} with {} lw 1.5 title {}", i ? ", " : "", p, i,
                        se.style == "errorbars" ? ":3" : "", style, quote(se.label));
