@@ -1,17 +1,30 @@
 #include "frictionlab/estimate/disturbance_observer.hpp"
 
 #include "frictionlab/core/validate.hpp"
+#include "frictionlab/core/within_ranges.hpp"
 
 namespace frictionlab::estimate {
 
 DisturbanceObserver::DisturbanceObserver(const DisturbanceObserverParams& p) : p_(p) {
   validate(p_, "observer");
+  build_matrices();
+}
+
+Status DisturbanceObserver::retune(const DisturbanceObserverParams& p) noexcept {
+  if (!within_ranges(p)) return Status::kInvalidInput;
+  p_ = p;
+  build_matrices();
+  return Status::kOk;
+}
+
+void DisturbanceObserver::build_matrices() noexcept {
   const double b = p_.form == ObserverForm::kCorrected ? p_.k_v : -p_.k_v;
   const double kd = p_.k_d_effective();
   a_ << -b, -1.0 / p_.mass, kd, 0.0;
   b_ << 1.0 / p_.mass, b, 0.0, -kd;
   phi_.setIdentity();
   gamma_.setZero();
+  cached_period_ = -1.0;
 }
 
 // e^{AT} for a 2x2 A by Cayley-Hamilton: e^{AT} = e^{sT} [c I + σ (A − s I)], s = tr A / 2,

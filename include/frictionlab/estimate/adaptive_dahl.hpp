@@ -19,6 +19,7 @@
 
 #include "frictionlab/core/fields.hpp"
 #include "frictionlab/core/validate.hpp"
+#include "frictionlab/core/within_ranges.hpp"
 #include "frictionlab/estimate/body_model.hpp"
 #include "frictionlab/estimate/linear_filter.hpp"
 #include "frictionlab/estimate/sample.hpp"
@@ -104,6 +105,14 @@ class AdaptiveDahl {
   State state() const noexcept { return {filter_.x(), filter_.p(), filter_.started()}; }
   // The next step starts the filter again from its first measurement.
   void reset() noexcept { filter_.restart(); }
+  // Run-time retuning as FrictionKf::retune: checked, no allocation, the estimate kept.
+  Status retune(const Body& body, const AdaptiveDahlParams& p) noexcept {
+    if (!within_ranges(p) || !physical(body)) return Status::kInvalidInput;
+    body_ = body;
+    p_ = p;
+    filter_.retune(model(body, p), p.filter);
+    return Status::kOk;
+  }
 
  private:
   struct ModeOf {

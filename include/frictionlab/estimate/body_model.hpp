@@ -8,6 +8,8 @@
 //
 // Layout: angles at even rows, velocities at odd rows (the estimators rely on it).
 // J [kg m²], B, bm, bk [N m s/rad], k [N m/rad].
+#include <cmath>
+
 #include "frictionlab/estimate/kalman.hpp"
 
 namespace frictionlab::estimate {
@@ -54,6 +56,18 @@ struct TwoBody {
   Vector<4> at_rest(double angle) const noexcept { return Vector<4>(angle, 0.0, angle, 0.0); }
   double total_inertia() const noexcept { return motor_inertia + load_inertia; }
 };
+
+// Physically meaningful bodies (positive finite inertias and stiffness, non-negative finite
+// damping): the estimators' run-time retune checks these without allocating.
+inline bool physical(const RigidBody& b) noexcept {
+  return std::isfinite(b.inertia) && b.inertia > 0.0 && std::isfinite(b.damping) && b.damping >= 0.0;
+}
+inline bool physical(const TwoBody& b) noexcept {
+  const auto pos = [](double x) { return std::isfinite(x) && x > 0.0; };
+  const auto nonneg = [](double x) { return std::isfinite(x) && x >= 0.0; };
+  return pos(b.motor_inertia) && pos(b.load_inertia) && pos(b.mesh_stiffness) && nonneg(b.motor_damping) &&
+         nonneg(b.mesh_damping);
+}
 
 // Initial estimate of a filter whose state is [x_m of the body, extra states...]: the body at rest
 // at the measured angle; P0 diagonal with R on the angles, velocity_variance on the velocities and

@@ -89,6 +89,11 @@ class DisturbanceObserver {
   using State = DisturbanceObserverState;
   explicit DisturbanceObserver(const DisturbanceObserverParams& p);  // throws InvalidParameter
 
+  // Run-time retuning (a gain a user changes while the servo thread runs): checks p with
+  // within_ranges (no message, no allocation), keeps the estimate, re-discretises on the next
+  // step. kInvalidInput leaves the observer as it was.
+  Status retune(const DisturbanceObserverParams& p) noexcept;
+
   void reset(double velocity = 0.0, double disturbance = 0.0) noexcept { s_ = {velocity, disturbance}; }
   // Advances one period with the force f that acted over it and the velocity v over it.
   Status step(double force, double velocity, double period) noexcept {
@@ -107,6 +112,7 @@ class DisturbanceObserver {
 
  private:
   void discretise(double period) noexcept;
+  void build_matrices() noexcept;
 
   DisturbanceObserverParams p_;
   DisturbanceObserverState s_;

@@ -21,6 +21,7 @@
 
 #include "frictionlab/core/fields.hpp"
 #include "frictionlab/core/validate.hpp"
+#include "frictionlab/core/within_ranges.hpp"
 #include "frictionlab/estimate/body_model.hpp"
 #include "frictionlab/estimate/linear_filter.hpp"
 #include "frictionlab/estimate/sample.hpp"
@@ -103,6 +104,15 @@ class FrictionKf {
   State state() const noexcept { return {filter_.x(), filter_.p(), filter_.started()}; }
   // The next step starts the filter again from its first measurement.
   void reset() noexcept { filter_.restart(); }
+  // Run-time retuning (qc, R, the body's inertia): checked with within_ranges, no allocation;
+  // the estimate and its covariance are kept. kInvalidInput leaves the filter as it was.
+  Status retune(const Body& body, const FrictionKfParams& p) noexcept {
+    if (!within_ranges(p) || !physical(body) || p.order != Order) return Status::kInvalidInput;
+    body_ = body;
+    p_ = p;
+    filter_.retune(friction_kf_model<Body, Order>(body, p), p.filter);
+    return Status::kOk;
+  }
 
  private:
   struct ModeOf {

@@ -75,6 +75,14 @@ class SwitchedLinearFilter {
   SwitchedLinearFilter(const Model& model, const FilterSettings& settings, ModeOf mode_of)
       : model_(model), settings_(settings), mode_of_(mode_of) {}
 
+  // New model and settings (run-time retuning) keeping the estimate x, P: re-discretised on the
+  // next step. The caller has checked them (within_ranges); no allocation.
+  void retune(const Model& model, const FilterSettings& settings) noexcept {
+    model_ = model;
+    settings_ = settings;
+    discretised_period_ = 0.0;
+  }
+
   // Forget the estimate: the next start_or_step starts the filter again.
   void restart() noexcept { started_ = false; }
   bool started() const noexcept { return started_; }

@@ -1,0 +1,28 @@
+# LinuxCNC realtime HAL components (docs/linuxcnc.md): flcomp (friction compensation for a joint)
+# and flplant (a simulated axis). Built when LinuxCNC's uspace headers are installed
+# (linuxcnc-uspace-dev, scripts/setup-debian.sh); each module links frictionlab::rt only.
+find_path(FRICTIONLAB_LINUXCNC_INCLUDE_DIR hal.h PATHS /usr/include/linuxcnc NO_DEFAULT_PATH)
+if(NOT FRICTIONLAB_LINUXCNC_INCLUDE_DIR)
+  message(STATUS "frictionlab: LinuxCNC headers (linuxcnc-uspace-dev) not found: flcomp/flplant not built")
+  return()
+endif()
+message(STATUS "frictionlab: LinuxCNC HAL components built against ${FRICTIONLAB_LINUXCNC_INCLUDE_DIR}")
+set(FRICTIONLAB_LINUXCNC_MODULE_DIR /usr/lib/linuxcnc/modules CACHE PATH "where rtapi_app loads modules from")
+
+# The recipe of LinuxCNC's own uspace modules: no lib prefix, PIC, its defines and floating-point
+# flags, symbols bound inside the module and only the rtapi entry points exported.
+function(frictionlab_hal_module name)
+  add_library(${name} MODULE ${ARGN})
+  set_target_properties(${name} PROPERTIES PREFIX "" POSITION_INDEPENDENT_CODE ON
+                        LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  target_include_directories(${name} SYSTEM PRIVATE ${FRICTIONLAB_LINUXCNC_INCLUDE_DIR})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_compile_definitions(${name} PRIVATE RTAPI USPACE SIM _GNU_SOURCE realtime __MODULE__)
+  target_compile_options(${name} PRIVATE -fno-fast-math -mieee-fp -fno-unsafe-math-optimizations -Wno-volatile)
+  target_link_options(${name} PRIVATE -Wl,-Bsymbolic -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/src/module.ver)
+  set_property(TARGET ${name} APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/module.ver)
+  target_link_libraries(${name} PRIVATE frictionlab::rt frictionlab_warnings)
+endfunction()
+
+frictionlab_hal_module(flcomp src/flcomp.cpp)
+frictionlab_hal_module(flplant src/flplant.cpp)
