@@ -46,14 +46,14 @@ if(FRICTIONLAB_BUILD_APPS)
   add_subdirectory(apps/frictionlab)
 endif()
 
-# LinuxCNC HAL components (docs/linuxcnc.md), when linuxcnc-uspace-dev is installed.
-if(NOT FRICTIONLAB_RT_ONLY)
-  add_subdirectory(linuxcnc)
-endif()
-
 if(FRICTIONLAB_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+# LinuxCNC HAL components (docs/linuxcnc.md), when linuxcnc-uspace-dev is installed.
+if(NOT FRICTIONLAB_RT_ONLY)
+  add_subdirectory(linuxcnc)
 endif()
 
 if(FRICTIONLAB_BUILD_BENCHMARKS)

@@ -26,3 +26,21 @@ endfunction()
 
 frictionlab_hal_module(flcomp src/flcomp.cpp)
 frictionlab_hal_module(flplant src/flplant.cpp)
+
+# Headless halrun tests (linuxcnc/tests/hal_loop.py). rtapi_app is not instrumented, so a
+# sanitizer build's module cannot load: there the same period logic is covered by
+# test_linuxcnc_offline (tests/), and the HAL tests run in the release build.
+if(FRICTIONLAB_BUILD_TESTS)
+  if(CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+    message(STATUS "frictionlab: sanitizer build: halrun tests of flcomp/flplant not registered")
+  else()
+    foreach(case static observer kalman enable invalid loadrt identical)
+      add_test(NAME linuxcnc_hal_${case}
+               COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/hal_loop.py ${CMAKE_CURRENT_BINARY_DIR}
+                       ${CMAKE_CURRENT_BINARY_DIR}/hal_runs ${case})
+      # one test at a time: they share the module links in /usr/lib/linuxcnc/modules
+      set_tests_properties(linuxcnc_hal_${case} PROPERTIES SKIP_RETURN_CODE 77 RESOURCE_LOCK linuxcnc_modules
+                           TIMEOUT 300 LABELS linuxcnc)
+    endforeach()
+  endif()
+endif()

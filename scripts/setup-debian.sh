@@ -16,6 +16,7 @@ packages=(
   gnuplot-nox            # PNG and SVG figures
   python3-numpy python3-scipy  # the scipy peer baseline in bench/
   time                   # GNU /usr/bin/time: wall time and peak memory in scripts/performance.py
+  linuxcnc-uspace linuxcnc-uspace-dev  # flcomp/flplant HAL components and their halrun tests (linuxcnc/)
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -1,0 +1,289 @@
+#!/usr/bin/python3
+"""Headless halrun tests of flcomp and flplant (docs/linuxcnc.md, issue 12).
+
+A simulated axis in a 1 kHz HAL thread:  siggen -> pid -> flplant, with flcomp's output in
+pid.0.bias and the total drive command (pid.0.output) fed back to flcomp.drive-command.
+Each run: a generated .hal file, `halrun -f` under `unshare --ipc` (one HAL per IPC namespace),
+output to files (never a pipe), samples from `sampler` + `halsampler -n` (the FIFO deeper than
+the run, so every sample from t = 0 is kept). Components see the nominal period, so the samples
+are deterministic and the checks are on them, never on wall-clock time.
+
+Usage: hal_loop.py MODULE_DIR WORK_DIR CASE     (CASE: static, observer, kalman, enable,
+invalid, loadrt, identical). Exit 0 pass, 1 fail, 77 skipped (LinuxCNC not installed).
+"""
+import math
+import os
+import shutil
+import subprocess
+import sys
+
+PERIOD = 1e-3          # s, servo thread
+SAMPLES = 3000         # 3 s
+# The axis (SI): 2 kg on a LuGre contact, Tc 10 N, Ts 15 N, vs 0.01 m/s, sigma2 20 N s/m.
+MASS, FC, FS, VS, VISC, SIGMA0, SIGMA1 = 2.0, 10.0, 15.0, 0.01, 20.0, 1e5, 300.0
+AMP, FREQ = 0.01, 0.5  # reference 0.01 sin(2 pi 0.5 t) m: 31 mm/s peak, reversals every second
+OMEGA = 2.0 * math.pi * FREQ
+MODULES = "/usr/lib/linuxcnc/modules"
+
+COLUMNS = ["command", "feedback", "output", "estimate", "friction", "status", "enable"]
+CFG = "fffffsb"
+
+
+def hal_text(mode, extra="", loadrt_flcomp="loadrt flcomp count=1 kf_order=2"):
+    return f"""
+loadrt threads name1=servo period1={int(PERIOD * 1e9)}
+loadrt siggen num_chan=2
+loadrt scale count=1
+loadrt pid num_chan=1
+loadrt comp count=1
+loadrt mux2 count=1
+{loadrt_flcomp}
+loadrt flplant models=lugre
+loadrt sampler depth={SAMPLES + 1000} cfg={CFG}
+addf siggen.0.update servo
+addf siggen.1.update servo
+addf scale.0 servo
+addf comp.0 servo
+addf mux2.0 servo
+addf flplant.0.update servo
+addf flcomp.0.update servo
+addf pid.0.do-pid-calcs servo
+addf sampler.0 servo
+
+setp siggen.0.frequency {FREQ}
+setp siggen.0.amplitude {AMP}
+setp scale.0.gain {OMEGA}
+net cmd siggen.0.sine => pid.0.command flcomp.0.command sampler.0.pin.0
+net cmd-cos siggen.0.cosine => scale.0.in
+net cmd-vel scale.0.out => pid.0.command-deriv flcomp.0.command-deriv
+
+setp flplant.0.mass {MASS}
+setp flplant.0.coulomb {FC}
+setp flplant.0.static {FS}
+setp flplant.0.stribeck-velocity {VS}
+setp flplant.0.viscous {VISC}
+setp flplant.0.sigma0 {SIGMA0}
+setp flplant.0.sigma1 {SIGMA1}
+net fb flplant.0.position => pid.0.feedback flcomp.0.feedback sampler.0.pin.1
+net fb-vel flplant.0.velocity => pid.0.feedback-deriv flcomp.0.feedback-deriv
+net friction flplant.0.friction => sampler.0.pin.4
+
+setp pid.0.Pgain 20000
+setp pid.0.Dgain 400
+setp pid.0.Igain 0
+setp pid.0.FF2 {MASS}
+setp pid.0.enable 1
+net drive pid.0.output => flplant.0.force flcomp.0.drive-command
+net comp-out flcomp.0.output => pid.0.bias sampler.0.pin.2
+net comp-est flcomp.0.estimate => sampler.0.pin.3
+net comp-status flcomp.0.status => sampler.0.pin.5
+net en => flcomp.0.enable sampler.0.pin.6
+sets en 1
+
+setp flcomp.0.mode {mode}
+setp flcomp.0.mass {MASS}
+setp flcomp.0.coulomb {FC}
+setp flcomp.0.static {FS}
+setp flcomp.0.stribeck-velocity {VS}
+setp flcomp.0.viscous {VISC}
+setp flcomp.0.observer-kv 600
+setp flcomp.0.observer-ked 90000
+setp flcomp.0.kf-qc 1e7
+setp flcomp.0.kf-r 1e-12
+{extra}
+start
+loadusr -w halsampler -n {SAMPLES} samples.txt
+stop
+show pin flcomp.0.update.time
+show param flcomp.0.update.tmax
+"""
+
+
+def run_hal(work, name, text):
+    """Runs one HAL session; returns (exit code, stdout text, stderr text, samples or None)."""
+    d = os.path.join(work, name)
+    shutil.rmtree(d, ignore_errors=True)
+    os.makedirs(d)
+    rt = os.path.join(d, "rt")
+    os.makedirs(rt)
+    os.chmod(rt, 0o1777)  # rtapi_app drops to RTAPI_UID and creates its socket here
+    with open(os.path.join(d, "run.hal"), "w") as f:
+        f.write(text)
+    env = dict(os.environ, RTAPI_UID="65534", RTAPI_FIFO_PATH=os.path.join(rt, "rtapi.sock"))
+    if os.getuid() != 0:
+        env.pop("RTAPI_UID")
+    cmd = ["unshare", "--ipc", "halrun", "-f", "run.hal"] if os.getuid() == 0 else ["halrun", "-f", "run.hal"]
+    with open(os.path.join(d, "stdout.txt"), "w") as out, open(os.path.join(d, "stderr.txt"), "w") as err:
+        try:
+            rc = subprocess.call(cmd, cwd=d, env=env, stdout=out, stderr=err, stdin=subprocess.DEVNULL, timeout=120)
+        except subprocess.TimeoutExpired:
+            rc = -1
+    stdout = open(os.path.join(d, "stdout.txt")).read()
+    stderr = "".join(l for l in open(os.path.join(d, "stderr.txt")) if "fallback_uid" not in l)
+    path = os.path.join(d, "samples.txt")
+    samples = None
+    if os.path.exists(path):
+        rows = [l.split() for l in open(path) if l.strip()]
+        if any(r == ["overrun"] for r in rows):
+            raise SystemExit(f"{name}: sampler overrun in {path}")
+        samples = {c: [float(r[i]) for r in rows] for i, c in enumerate(COLUMNS)}
+    return rc, stdout, stderr, samples
+
+
+def loop(work, name, mode, extra=""):
+    rc, out, err, s = run_hal(work, name, hal_text(mode, extra))
+    if rc != 0 or s is None or len(s["command"]) != SAMPLES:
+        raise SystemExit(f"{name}: halrun exit {rc}, {0 if s is None else len(s['command'])} samples\n{err}")
+    for line in out.splitlines():
+        if "update.t" in line:
+            print(f"{name}: {line.strip()}")
+    return s
+
+
+def max_error(s, start=0):
+    return max(abs(c - f) for c, f in zip(s["command"][start:], s["feedback"][start:]))
+
+
+def rms(xs):
+    return math.sqrt(sum(x * x for x in xs) / len(xs))
+
+
+def check(cond, msg):
+    print(("ok   " if cond else "FAIL ") + msg)
+    return cond
+
+
+def case_static(work):
+    off, on = loop(work, "static_off", 0), loop(work, "static_on", 1)
+    e_off, e_on = max_error(off), max_error(on)
+    ok = check(all(x == 0.0 for x in off["output"]), "mode 0: output 0 throughout")
+    ok &= check(all(x == 0 for x in on["status"]), "mode 1: status 0 throughout")
+    # The residual peak sits just after each reversal (the LuGre contact's presliding, which a
+    # static map cannot model); between reversals the error falls ~10x.
+    ok &= check(e_on * 2.0 < e_off, f"static Eq. 4 feedforward: max |e| {e_off * 1e6:.1f} um -> {e_on * 1e6:.1f} um "
+                f"(factor {e_off / e_on:.1f}, required > 2)")
+    r_off, r_on = (rms([c - f for c, f in zip(x["command"], x["feedback"])]) for x in (off, on))
+    ok &= check(r_on * 5.0 < r_off, f"static Eq. 4 feedforward: rms e {r_off * 1e6:.1f} um -> {r_on * 1e6:.1f} um "
+                f"(factor {r_off / r_on:.1f}, required > 5)")
+    return ok
+
+
+def estimate_error(s, start):
+    d = [e - f for e, f in zip(s["estimate"][start:], s["friction"][start:])]
+    return rms(d), max(abs(x) for x in d)
+
+
+def case_estimator(work, mode, name, rms_bound):
+    s = loop(work, name, mode)
+    start = 500  # after 0.5 s
+    r, m = estimate_error(s, start)
+    e_off = max_error(loop(work, name + "_off", 0))
+    ok = check(all(x == 0 for x in s["status"]), f"{name}: status 0 throughout")
+    ok &= check(r < rms_bound * FC, f"{name}: rms(estimate - plant friction) over t > 0.5 s = {r:.3f} N "
+                f"(bound {rms_bound * FC:.2f} N = {rms_bound:.0%} of Tc; max {m:.2f} N)")
+    ok &= check(max_error(s) < e_off, f"{name}: max |e| {max_error(s) * 1e6:.1f} um < {e_off * 1e6:.1f} um uncompensated")
+    return ok
+
+
+ENABLE_TOGGLE = """
+setp siggen.1.frequency 1
+setp siggen.1.amplitude 1
+setp siggen.1.offset 0
+setp comp.0.in0 0
+setp comp.0.hyst 0
+net en-wave siggen.1.square => comp.0.in1
+"""
+
+
+def case_enable(work):
+    s = loop(work, "enable", 2, ENABLE_TOGGLE + "net en comp.0.out\n")
+    en = s["enable"]
+    ok = check(any(x == 0 for x in en) and any(x == 1 for x in en), "enable toggles during the run")
+    ok &= check(all(o == 0.0 for o, e in zip(s["output"], en) if e == 0), "enable false: output exactly 0")
+    rises = [i for i in range(1, len(en)) if en[i] == 1 and en[i - 1] == 0]
+    falls = [i for i in range(1, len(en)) if en[i] == 0 and en[i - 1] == 1]
+    ok &= check(len(rises) >= 1 and len(falls) >= 1, f"{len(rises)} rising and {len(falls)} falling edges")
+    for r in rises:
+        before = [f for f in falls if f < r]
+        if not before:
+            continue
+        held = s["estimate"][before[-1] - 1]
+        first = s["estimate"][r]
+        ok &= check(abs(held) > 0.5 * FC and abs(first) < 0.1 * abs(held),
+                    f"rising edge at sample {r}: estimate restarts ({first:.3f} N after the edge, "
+                    f"{held:.3f} N before the falling edge)")
+    return ok
+
+
+def case_invalid(work):
+    # stribeck-velocity alternates between a valid 0.01 and an invalid -1 every 0.5 s (mux2 on
+    # the same square wave): a live change, refused and then recovered.
+    extra = ENABLE_TOGGLE + "net wave comp.0.out => mux2.0.sel\n"
+    extra += f"setp mux2.0.in0 -1\nsetp mux2.0.in1 {VS}\nnet vs mux2.0.out => flcomp.0.stribeck-velocity\n"
+    s = loop(work, "invalid", 1, extra)
+    bad = [i for i, st in enumerate(s["status"]) if st < 0]
+    good = [i for i, st in enumerate(s["status"]) if st == 0]
+    ok = check(len(bad) > 500 and len(good) > 500, f"{len(bad)} samples with status < 0, {len(good)} with status 0")
+    ok &= check(all(s["output"][i] == 0.0 for i in bad), "status < 0: output exactly 0")
+    ok &= check(all(st in (0, -1) for st in s["status"]), "status is 0 or -1 (invalid input)")
+    ok &= check(max(abs(s["output"][i]) for i in good) > 0.5 * FC, "valid again: the compensation resumes")
+    # a non-finite pin: force-per-unit 0 (division) is refused the same way
+    s2 = loop(work, "invalid_fpu", 1, "setp flcomp.0.force-per-unit 0\n")
+    ok &= check(all(st == -1 for st in s2["status"]) and all(o == 0.0 for o in s2["output"]),
+                "force-per-unit 0: status -1 and output 0 throughout")
+    return ok
+
+
+def case_loadrt(work):
+    ok = True
+    for name, line, message in [
+        ("bad_order", "loadrt flcomp count=1 kf_order=7", "kf_order for flcomp.0 must be 1, 2 or 3, got 7"),
+        ("bad_count", "loadrt flcomp count=40", "count must be in [1, 16], got 40"),
+        ("bad_both", "loadrt flcomp count=2 names=x,y", "count= and names= are mutually exclusive"),
+        ("bad_model", "loadrt flplant models=magic", "models for flplant.0 must be stribeck, coulomb_viscous or lugre"),
+    ]:
+        rc, _, err, _ = run_hal(work, name, line + "\n")
+        ok &= check(rc != 0 and message in err, f"'{line}' refused (exit {rc}) with: {message}")
+    rc, out, err, _ = run_hal(work, "names", "loadrt flcomp names=x,y kf_order=1,3\nshow funct\n")
+    ok &= check(rc == 0 and "x.update" in out and "y.update" in out, "names=x,y gives x.update and y.update")
+    return ok
+
+
+def case_identical(work):
+    paths = []
+    for n in ("identical_a", "identical_b"):
+        loop(work, n, 3)
+        paths.append(os.path.join(work, n, "samples.txt"))
+    a, b = (open(p, "rb").read() for p in paths)
+    return check(a == b and len(a) > 0, f"two Kalman-mode runs give byte-identical sample files ({len(a)} bytes)")
+
+
+def main():
+    if len(sys.argv) != 4:
+        print(__doc__)
+        return 2
+    module_dir, work, case = sys.argv[1:]
+    if not shutil.which("halrun") or not os.path.isdir(MODULES):
+        print("SKIP: LinuxCNC (linuxcnc-uspace) is not installed")
+        return 77
+    for m in ("flcomp.so", "flplant.so"):
+        target, link = os.path.join(module_dir, m), os.path.join(MODULES, m)
+        if os.path.realpath(link) != os.path.realpath(target):
+            if os.path.lexists(link):
+                os.remove(link)
+            os.symlink(target, link)  # rtapi_app loads modules from this folder only
+    os.makedirs(work, exist_ok=True)
+    cases = {
+        "static": case_static,
+        "observer": lambda w: case_estimator(w, 2, "observer", 0.10),
+        "kalman": lambda w: case_estimator(w, 3, "kalman", 0.02),
+        "enable": case_enable,
+        "invalid": case_invalid,
+        "loadrt": case_loadrt,
+        "identical": case_identical,
+    }
+    return 0 if cases[case](work) else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
