@@ -19,10 +19,16 @@ import sys
 
 PERIOD = 1e-3          # s, servo thread
 SAMPLES = 3000         # 3 s
-# The axis (SI): 2 kg on a LuGre contact, Tc 10 N, Ts 15 N, vs 0.01 m/s, sigma2 20 N s/m.
-MASS, FC, FS, VS, VISC, SIGMA0, SIGMA1 = 2.0, 10.0, 15.0, 0.01, 20.0, 1e5, 300.0
-AMP, FREQ = 0.01, 0.5  # reference 0.01 sin(2 pi 0.5 t) m: 31 mm/s peak, reversals every second
+# The axis in machine units (mm, N, s), as a LinuxCNC joint in mm: 2 kg = 0.002 N s^2/mm on a
+# LuGre contact, Tc 10 N, Ts 15 N, vs 10 mm/s, sigma2 0.02 N s/mm (20 N s/m), sigma0 100 N/mm,
+# sigma1 0.3 N s/mm. (sampler prints 6 decimals: in mm that is 1 nm.)
+MASS, FC, FS, VS, VISC, SIGMA0, SIGMA1 = 0.002, 10.0, 15.0, 10.0, 0.02, 100.0, 0.3
+AMP, FREQ = 10.0, 0.45  # reference 10 sin(2 pi 0.45 t) mm: 28 mm/s peak; reversals at 0.556, 1.667,
+# 2.778 s, between samples (a reversal on a sample makes sgn(command-deriv) a rounding coin toss)
+PGAIN, DGAIN = 20.0, 0.4  # N/mm, N s/mm: closed loop double pole at 100 rad/s with FF2 = mass
 OMEGA = 2.0 * math.pi * FREQ
+KV, KED = 600.0, 90000.0  # observer: double pole at 300 rad/s (k_ed scaled by the mass)
+KFQC, KFR = 1e7, 1e-6     # Kalman: qc on the friction states, R [mm^2]
 MODULES = "/usr/lib/linuxcnc/modules"
 
 COLUMNS = ["command", "feedback", "output", "estimate", "friction", "status", "enable"]
@@ -68,8 +74,8 @@ net fb flplant.0.position => pid.0.feedback flcomp.0.feedback sampler.0.pin.1
 net fb-vel flplant.0.velocity => pid.0.feedback-deriv flcomp.0.feedback-deriv
 net friction flplant.0.friction => sampler.0.pin.4
 
-setp pid.0.Pgain 20000
-setp pid.0.Dgain 400
+setp pid.0.Pgain {PGAIN}
+setp pid.0.Dgain {DGAIN}
 setp pid.0.Igain 0
 setp pid.0.FF2 {MASS}
 setp pid.0.enable 1
@@ -86,10 +92,10 @@ setp flcomp.0.coulomb {FC}
 setp flcomp.0.static {FS}
 setp flcomp.0.stribeck-velocity {VS}
 setp flcomp.0.viscous {VISC}
-setp flcomp.0.observer-kv 600
-setp flcomp.0.observer-ked 90000
-setp flcomp.0.kf-qc 1e7
-setp flcomp.0.kf-r 1e-12
+setp flcomp.0.observer-kv {KV}
+setp flcomp.0.observer-ked {KED}
+setp flcomp.0.kf-qc {KFQC}
+setp flcomp.0.kf-r {KFR}
 {extra}
 start
 loadusr -w halsampler -n {SAMPLES} samples.txt
@@ -123,10 +129,9 @@ def run_hal(work, name, text):
     path = os.path.join(d, "samples.txt")
     samples = None
     if os.path.exists(path):
-        rows = [l.split() for l in open(path) if l.strip()]
-        if any(r == ["overrun"] for r in rows):
+        if any(l.strip() == "overrun" for l in open(path)):
             raise SystemExit(f"{name}: sampler overrun in {path}")
-        samples = {c: [float(r[i]) for r in rows] for i, c in enumerate(COLUMNS)}
+        samples = read_samples(path)
     return rc, stdout, stderr, samples
 
 
@@ -160,10 +165,10 @@ def case_static(work):
     ok &= check(all(x == 0 for x in on["status"]), "mode 1: status 0 throughout")
     # The residual peak sits just after each reversal (the LuGre contact's presliding, which a
     # static map cannot model); between reversals the error falls ~10x.
-    ok &= check(e_on * 2.0 < e_off, f"static Eq. 4 feedforward: max |e| {e_off * 1e6:.1f} um -> {e_on * 1e6:.1f} um "
+    ok &= check(e_on * 2.0 < e_off, f"static Eq. 4 feedforward: max |e| {e_off * 1e3:.1f} um -> {e_on * 1e3:.1f} um "
                 f"(factor {e_off / e_on:.1f}, required > 2)")
     r_off, r_on = (rms([c - f for c, f in zip(x["command"], x["feedback"])]) for x in (off, on))
-    ok &= check(r_on * 5.0 < r_off, f"static Eq. 4 feedforward: rms e {r_off * 1e6:.1f} um -> {r_on * 1e6:.1f} um "
+    ok &= check(r_on * 5.0 < r_off, f"static Eq. 4 feedforward: rms e {r_off * 1e3:.2f} um -> {r_on * 1e3:.2f} um "
                 f"(factor {r_off / r_on:.1f}, required > 5)")
     return ok
 
@@ -181,7 +186,7 @@ def case_estimator(work, mode, name, rms_bound):
     ok = check(all(x == 0 for x in s["status"]), f"{name}: status 0 throughout")
     ok &= check(r < rms_bound * FC, f"{name}: rms(estimate - plant friction) over t > 0.5 s = {r:.3f} N "
                 f"(bound {rms_bound * FC:.2f} N = {rms_bound:.0%} of Tc; max {m:.2f} N)")
-    ok &= check(max_error(s) < e_off, f"{name}: max |e| {max_error(s) * 1e6:.1f} um < {e_off * 1e6:.1f} um uncompensated")
+    ok &= check(max_error(s) < e_off, f"{name}: max |e| {max_error(s) * 1e3:.1f} um < {e_off * 1e3:.1f} um uncompensated")
     return ok
 
 
@@ -258,6 +263,37 @@ def case_identical(work):
     return check(a == b and len(a) > 0, f"two Kalman-mode runs give byte-identical sample files ({len(a)} bytes)")
 
 
+def read_samples(path):
+    rows = [l.split() for l in open(path) if l.strip()]
+    return {c: [float(r[i]) for r in rows] for i, c in enumerate(COLUMNS)}
+
+
+def case_offline(work, module_dir):
+    """The same loop without HAL (offline_loop.cpp, same FlComp/FlPlant code, a PD+FF2 controller
+    written from pid(9)'s documented terms, error-previous-target as pid's default): error
+    statistics agree within 0.5 %, estimates within 0.01 N rms (measured: equal to the sampler's
+    6 decimals)."""
+    ok = True
+    for mode, name in ((0, "off"), (1, "static"), (3, "kalman")):
+        hal = loop(work, "offline_hal_" + name, mode)
+        path = os.path.join(work, "offline_" + name + ".txt")
+        args = [os.path.join(module_dir, "flcomp_offline"), str(mode), path, str(SAMPLES), repr(PERIOD), repr(MASS),
+                repr(FC), repr(FS), repr(VS), repr(VISC), repr(SIGMA0), repr(SIGMA1), repr(AMP), repr(FREQ),
+                repr(PGAIN), repr(DGAIN), repr(KV), repr(KED), repr(KFQC), repr(KFR)]
+        if subprocess.call(args, stdin=subprocess.DEVNULL) != 0:
+            return check(False, f"{name}: flcomp_offline failed")
+        off = read_samples(path)
+        for stat, f in (("max |e|", max_error),
+                        ("rms e", lambda x: rms([c - fb for c, fb in zip(x["command"], x["feedback"])]))):
+            a, b = f(hal), f(off)
+            ok &= check(abs(a - b) <= 0.005 * a, f"mode {mode} {stat}: HAL {a * 1e3:.2f} um, offline {b * 1e3:.2f} um "
+                        f"({(b - a) / a:+.2%}, tolerance 0.5 %)")
+        if mode != 0:
+            d = rms([x - y for x, y in zip(hal["estimate"], off["estimate"])])
+            ok &= check(d < 0.01, f"mode {mode}: rms(estimate HAL - offline) = {d:.4f} N (bound 0.01 N)")
+    return ok
+
+
 def main():
     if len(sys.argv) != 4:
         print(__doc__)
@@ -281,6 +317,7 @@ def main():
         "invalid": case_invalid,
         "loadrt": case_loadrt,
         "identical": case_identical,
+        "offline": lambda w: case_offline(w, module_dir),
     }
     return 0 if cases[case](work) else 1
 
