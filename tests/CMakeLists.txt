@@ -18,6 +18,9 @@ foreach(src ${FRICTIONLAB_TEST_SOURCES})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endforeach()
 
+# The LinuxCNC components' period logic (linuxcnc/src), without HAL.
+target_include_directories(test_linuxcnc_core PRIVATE ${PROJECT_SOURCE_DIR}/linuxcnc/src)
+
 # The command line, end to end: exit codes, outputs, nothing written on bad input.
 target_compile_definitions(test_cli PRIVATE FRICTIONLAB_CLI="$<TARGET_FILE:frictionlab_cli>")
 add_dependencies(test_cli frictionlab_cli)

@@ -9,6 +9,7 @@
 #include "frictionlab/core/status.hpp"
 #include "frictionlab/core/validate.hpp"
 #include "frictionlab/core/velocity_source.hpp"
+#include "frictionlab/core/within_ranges.hpp"
 #include "frictionlab/friction/classic_dahl.hpp"
 #include "frictionlab/friction/coulomb_viscous.hpp"
 #include "frictionlab/friction/dahl.hpp"

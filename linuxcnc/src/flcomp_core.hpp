@@ -19,9 +19,12 @@
 // output = clamp(estimate / force-per-unit, ±maxoutput) (maxoutput 0: no limit). estimate is
 // the friction force [F] (modes 1-4), estimate-std its standard deviation (mode 3; 0 otherwise).
 // While enable is false the output is 0 and nothing is stepped; a rising edge of enable, and a
-// change of mode, restart the selected estimator. Any non-finite input, a mode outside 0..4 or a
-// parameter outside its documented range gives output 0 and status < 0 (Status::kInvalidInput);
-// the estimator is then neither stepped nor retuned, so it resumes when the pin is corrected.
+// change of mode, restart the selected estimator. A non-finite signal, a mode outside 0..4 or a
+// parameter outside its documented range gives output 0 and status < 0 (Status::kInvalidInput).
+// With an out-of-range estimator parameter the estimator keeps running on its last valid tuning
+// (estimate still reported), so it resumes without a transient when the pin is corrected; with a
+// non-finite signal (command, feedback, their derivatives, drive-command), a force-per-unit that
+// is not > 0 or a maxoutput that is not >= 0 it is not stepped.
 // A parameter change is applied by the estimator's retune() (checked, no allocation, estimate kept).
 #include <array>
 #include <cmath>
@@ -92,8 +95,9 @@ class FlComp {
     const bool mode_changed = in.mode != last_mode_;
     was_enabled_ = in.enable;
     last_mode_ = in.mode;
-    if (!inputs_finite(in) || !(period > 0.0) || in.mode < 0 || in.mode > 4 || !(in.force_per_unit > 0.0) ||
-        !(in.maxoutput >= 0.0)) {
+    const bool scales_valid = std::isfinite(in.force_per_unit) && in.force_per_unit > 0.0 &&
+                              std::isfinite(in.maxoutput) && in.maxoutput >= 0.0;
+    if (!signals_finite(in) || !(period > 0.0) || in.mode < 0 || in.mode > 4 || !scales_valid) {
       out.status = Status::kInvalidInput;
       return out;
     }
@@ -102,6 +106,7 @@ class FlComp {
     const double force = in.drive_command * in.force_per_unit;
     double f = 0.0;
     Status st = Status::kOk;
+    bool tuned = true;  // false: a parameter pin is out of range; the estimator runs on its last valid tuning
     switch (in.mode) {
       case 1: {
         const control::StaticCompensatorParams p = static_params(in);
@@ -117,26 +122,22 @@ class FlComp {
         p.mass = in.mass;
         p.k_v = in.observer_kv;
         p.k_ed = in.observer_ked;
-        if (changed(p, observer_.params()) && !ok(observer_.retune(p))) {
-          out.status = Status::kInvalidInput;
-          return out;
-        }
+        if (changed(p, observer_.params()) && !ok(observer_.retune(p))) tuned = false;
         if (restart) observer_.reset(in.feedback_deriv, 0.0);
         st = observer_.step(force, in.feedback_deriv, period);
         f = observer_.disturbance();
         break;
       }
       case 3:
-        st = step_kf(in, force, period, restart, f, out.estimate_std);
+        st = step_kf(in, force, period, restart, f, out.estimate_std, tuned);
         break;
       case 4: {
         const auto body = body_of(in);
         const auto p = adm_params(in);
-        if (adm_tuning_ != tuning(in, 4) && !ok(adm_.retune(body, p))) {
-          out.status = Status::kInvalidInput;
-          return out;
+        if (adm_tuning_ != tuning(in, 4)) {
+          if (ok(adm_.retune(body, p))) adm_tuning_ = tuning(in, 4);
+          else tuned = false;
         }
-        adm_tuning_ = tuning(in, 4);
         if (restart) adm_.reset();
         st = adm_.step(sample(in, force), period, f);
         break;
@@ -149,6 +150,10 @@ class FlComp {
       return out;
     }
     out.estimate = f;
+    if (!tuned) {
+      out.status = Status::kInvalidInput;
+      return out;
+    }
     double u = f / in.force_per_unit;
     if (in.maxoutput > 0.0 && std::fabs(u) > in.maxoutput) {
       u = std::copysign(in.maxoutput, u);
@@ -164,17 +169,10 @@ class FlComp {
  private:
   using Tuning = std::array<double, 5>;
 
-  static bool inputs_finite(const CompInputs& in) noexcept {
-    const double all[] = {in.command,         in.command_deriv,   in.feedback,          in.feedback_deriv,
-                          in.drive_command,   in.coulomb,         in.stiction,          in.viscous,
-                          in.stribeck_velocity, in.stribeck_exponent, in.coulomb_neg,   in.stiction_neg,
-                          in.viscous_neg,     in.stribeck_velocity_neg, in.stribeck_exponent_neg, in.mass,
-                          in.damping,         in.observer_kv,     in.observer_ked,      in.kf_qc,
-                          in.kf_r,            in.adm_tau,         in.adm_qc_friction,   in.adm_qc_coulomb,
-                          in.force_per_unit,  in.maxoutput};
-    for (double x : all)
-      if (!std::isfinite(x)) return false;
-    return true;
+  // The signals; parameter pins are checked by within_ranges in the mode that uses them.
+  static bool signals_finite(const CompInputs& in) noexcept {
+    return std::isfinite(in.command) && std::isfinite(in.command_deriv) && std::isfinite(in.feedback) &&
+           std::isfinite(in.feedback_deriv) && std::isfinite(in.drive_command);
   }
   static control::StaticCompensatorParams static_params(const CompInputs& in) noexcept {
     control::StaticCompensatorParams p;
@@ -220,12 +218,11 @@ class FlComp {
   }
   template <class Kf>
   Status step_one_kf(Kf& kf, const CompInputs& in, double force, double period, bool restart, double& f,
-                     double& std_dev) noexcept {
-    if (kf_tuning_ != tuning(in, 3) && !ok(kf.retune(body_of(in), with_order(kf_params(in))))) {
-      f = 0.0;
-      return Status::kInvalidInput;
+                     double& std_dev, bool& tuned) noexcept {
+    if (kf_tuning_ != tuning(in, 3)) {
+      if (ok(kf.retune(body_of(in), with_order(kf_params(in))))) kf_tuning_ = tuning(in, 3);
+      else tuned = false;
     }
-    kf_tuning_ = tuning(in, 3);
     if (restart) kf.reset();
     const Status st = kf.step(sample(in, force), period, f);
     double signals[2];
@@ -237,11 +234,11 @@ class FlComp {
     p.order = order_;
     return p;
   }
-  Status step_kf(const CompInputs& in, double force, double period, bool restart, double& f,
-                 double& std_dev) noexcept {
-    if (kf1_) return step_one_kf(*kf1_, in, force, period, restart, f, std_dev);
-    if (kf2_) return step_one_kf(*kf2_, in, force, period, restart, f, std_dev);
-    return step_one_kf(*kf3_, in, force, period, restart, f, std_dev);
+  Status step_kf(const CompInputs& in, double force, double period, bool restart, double& f, double& std_dev,
+                 bool& tuned) noexcept {
+    if (kf1_) return step_one_kf(*kf1_, in, force, period, restart, f, std_dev, tuned);
+    if (kf2_) return step_one_kf(*kf2_, in, force, period, restart, f, std_dev, tuned);
+    return step_one_kf(*kf3_, in, force, period, restart, f, std_dev, tuned);
   }
 
   int order_ = 2;
