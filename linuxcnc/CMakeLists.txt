@@ -56,3 +56,15 @@ if(FRICTIONLAB_BUILD_TESTS AND NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
   set_tests_properties(linuxcnc_hal_offline PROPERTIES SKIP_RETURN_CODE 77 RESOURCE_LOCK linuxcnc_modules
                        TIMEOUT 300 LABELS linuxcnc)
 endif()
+
+# Per-call cost of the period function (docs/performance.md, "LinuxCNC flcomp").
+if(FRICTIONLAB_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_executable(flcomp_bench bench/bench_flcomp.cpp ${PROJECT_SOURCE_DIR}/bench/harness.cpp)
+  target_include_directories(flcomp_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/bench)
+  target_link_libraries(flcomp_bench PRIVATE frictionlab::rt benchmark::benchmark frictionlab_warnings)
+  if(FRICTIONLAB_BUILD_TESTS)
+    add_test(NAME flcomp_bench_smoke COMMAND flcomp_bench --benchmark_min_time=0.0001)
+    set_tests_properties(flcomp_bench_smoke PROPERTIES LABELS bench-smoke TIMEOUT 120)
+  endif()
+endif()

@@ -19,7 +19,7 @@ foreach(src ${FRICTIONLAB_TEST_SOURCES})
 endforeach()
 
 # The LinuxCNC components' period logic (linuxcnc/src), without HAL.
-target_include_directories(test_linuxcnc_core PRIVATE ${PROJECT_SOURCE_DIR}/linuxcnc/src)
+target_include_directories(test_linuxcnc_core PRIVATE ${PROJECT_SOURCE_DIR}/linuxcnc/src ${PROJECT_SOURCE_DIR}/linuxcnc/tests)
 
 # The command line, end to end: exit codes, outputs, nothing written on bad input.
 target_compile_definitions(test_cli PRIVATE FRICTIONLAB_CLI="$<TARGET_FILE:frictionlab_cli>")

@@ -181,6 +181,51 @@ TEST(Cli, ReproduceFeedDriveStudiesQuick) {
   fs::remove_all(dir);
 }
 
+TEST(Cli, IdentifyWritesFlcompSetpLinesInJointUnits) {
+  const fs::path dir = scratch("identify_hal");
+  fs::create_directories(dir);
+  {
+    std::ofstream o(dir / "log.csv");
+    // direction-dependent friction: 1.25 N + 200 N s/m forward, 1.5 N + 180 N s/m backward
+    o << "v,F\n";
+    for (double v : {1e-5, 3e-5, 1e-4, 4e-4, 1e-3, 3e-3, 8e-3}) o << v << "," << 1.25 + 200.0 * v << "\n";
+    for (double v : {1e-5, 3e-5, 1e-4, 4e-4, 1e-3, 3e-3, 8e-3}) o << -v << "," << -(1.5 + 180.0 * v) << "\n";
+  }
+  const std::string base = "identify " + (dir / "log.csv").string() + " --velocity v --force F --directional --yaml " +
+                           (dir / "f.yaml").string() + " --hal " + (dir / "flcomp.hal").string();
+  auto r = cli(base + " --hal-instance x.axis --hal-unit 0.001", dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream h(dir / "flcomp.hal");
+  std::stringstream hs;
+  hs << h.rdbuf();
+  const std::string text = hs.str();
+  const auto value = [&](const std::string& pin) {
+    const std::string key = "setp x.axis." + pin + " ";
+    const auto at = text.find(key);
+    EXPECT_NE(at, std::string::npos) << key << " missing in\n" << text;
+    return at == std::string::npos ? std::nan("") : std::stod(text.substr(at + key.size()));
+  };
+  EXPECT_NEAR(value("coulomb"), 1.25, 1e-6);
+  EXPECT_NEAR(value("viscous"), 200.0 * 0.001, 1e-6);  // N s/m -> N s/mm
+  EXPECT_NEAR(value("coulomb-neg"), 1.5, 1e-6);
+  EXPECT_NEAR(value("viscous-neg"), 180.0 * 0.001, 1e-6);
+  EXPECT_EQ(value("mode"), 1.0);
+  EXPECT_EQ(value("directional"), 1.0);
+  // The instance name is written into HAL's language: anything but a HAL name is refused, and
+  // nothing is written.
+  fs::remove(dir / "flcomp.hal");
+  fs::remove(dir / "f.yaml");
+  r = cli(base + " --hal-instance 'x\nloadusr rm'", dir);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--hal-instance must be a HAL name"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "flcomp.hal"));
+  EXPECT_FALSE(fs::exists(dir / "f.yaml"));
+  r = cli(base + " --hal-unit 0", dir);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--hal-unit must be a finite length > 0 in m, got 0"), std::string::npos) << r.err;
+  fs::remove_all(dir);
+}
+
 TEST(Cli, IdentifyFitsACsvAndNamesBadColumns) {
   const fs::path dir = scratch("identify");
   fs::create_directories(dir);

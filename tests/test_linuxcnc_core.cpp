@@ -10,6 +10,7 @@
 
 #include "flcomp_core.hpp"
 #include "flplant_core.hpp"
+#include "test_axis.hpp"
 #include "frictionlab/core/within_ranges.hpp"
 #include "support/alloc_guard.hpp"
 
@@ -23,22 +24,10 @@ using frictionlab::hal::PlantInputs;
 
 constexpr double kT = 1e-3;
 
-PlantInputs lugre_axis() {
-  PlantInputs p;
-  p.mass = 0.002;
-  p.coulomb = 10.0;
-  p.stiction = 15.0;
-  p.stribeck_velocity = 10.0;
-  p.viscous = 0.02;
-  p.sigma0 = 100.0;
-  p.sigma1 = 0.3;
-  return p;
-}
-
 // Drives the plant at constant force; the compensator sees the same force as its drive command.
 struct Rig {
   FlPlant plant{frictionlab::friction::Kind::kLuGre};
-  PlantInputs pin = lugre_axis();
+  PlantInputs pin = frictionlab::hal::test::axis_plant();
   CompInputs cin;
   Rig() {
     cin.enable = true;
@@ -74,15 +63,7 @@ TEST(FlComp, EachModeStepsWithoutAllocatingAndTracksTheFriction) {
   for (int mode = 1; mode <= 4; ++mode) {
     FlComp comp(2);
     Rig rig;
-    rig.cin.mode = mode;
-    rig.cin.coulomb = 10.0;
-    rig.cin.stiction = 15.0;
-    rig.cin.stribeck_velocity = 10.0;
-    rig.cin.viscous = 0.02;
-    rig.cin.observer_kv = 600.0;
-    rig.cin.observer_ked = 90000.0;
-    rig.cin.kf_qc = 1e7;
-    rig.cin.kf_r = 1e-6;
+    rig.cin = frictionlab::hal::test::axis_comp(mode);
     rig.cin.adm_qc_friction = 1e7;
     rig.cin.adm_qc_coulomb = 1e5;
     rig.cin.adm_tau = 0.005;
@@ -185,7 +166,7 @@ TEST(FlComp, BadKalmanOrderIsRefusedWithTheNumber) {
 
 TEST(FlPlant, InvalidParameterHoldsTheStateAndParameterChangesDoNotAllocate) {
   FlPlant plant(frictionlab::friction::Kind::kLuGre);
-  PlantInputs in = lugre_axis();
+  PlantInputs in = frictionlab::hal::test::axis_plant();
   in.force = 20.0;
   for (int k = 0; k < 100; ++k) plant.update(in, kT);
   frictionlab::test::AllocationGuard g;
