@@ -227,7 +227,7 @@ def main():
         rows = medians(raw["bench"])
         write_page(a, raw["machine"], rows, raw["bench"]["context"], raw["scipy"], raw["work_precision"],
                    raw["whole_runs"], raw["memory"], raw.get("reps", reps), raw.get("min_time", min_time),
-                   raw.get("substep_sweep", []))
+                   raw.get("substep_sweep", []), raw.get("flcomp"))
         log(f"wrote {a.out} from {a.from_raw}")
         return
     raw_dir = a.raw or os.path.join(a.build, "performance")
@@ -250,6 +250,7 @@ def main():
     raw["bench"] = data
     rows = medians(data)
     context = data["context"]
+    raw["flcomp"] = measure_flcomp(a.build, reps, min_time, raw_dir)
 
     # 2. scipy peer baselines, each alternated with frictionlab's run of the same case and span.
     log("scipy peer baselines")
@@ -348,11 +349,69 @@ def main():
     with open(os.path.join(raw_dir, "performance.json"), "w") as f:
         json.dump(raw, f, indent=1)
 
-    write_page(a, m, rows, context, peers, raw["work_precision"], whole, memory, reps, min_time, sweep)
+    write_page(a, m, rows, context, peers, raw["work_precision"], whole, memory, reps, min_time, sweep,
+               raw["flcomp"])
     log(f"wrote {a.out} in {m['script_seconds']} s")
 
 
-def write_page(a, m, rows, context, peers, wp, whole, memory, reps, min_time, sweep):
+# ---------------------------------------------------------------- LinuxCNC flcomp (issue 12)
+FLCOMP_MODES = {"0": "off", "1": "static Eq. 4", "2": "disturbance observer", "3": "Kalman", "4": "adaptive Dahl"}
+FLCOMP_KALMAN_FRACTION = 0.02  # of a 1 kHz period at the median
+
+
+def measure_flcomp(build, reps, min_time, raw_dir):
+    """flcomp_bench (FlComp::update per mode) and HAL's .time/.tmax from the halrun Kalman test;
+    None when the LinuxCNC components are not built."""
+    exe = os.path.join(build, "linuxcnc", "flcomp_bench")
+    if not os.access(exe, os.X_OK):
+        return None
+    log("flcomp_bench (LinuxCNC component, per call)")
+    out = {"bench": run_bench(exe, reps, min_time), "hal": []}
+    hal_loop = os.path.join(ROOT, "linuxcnc", "tests", "hal_loop.py")
+    if shutil.which("halrun"):
+        work = os.path.join(raw_dir, "hal_runs")
+        p = subprocess.run(["/usr/bin/python3", hal_loop, os.path.join(build, "linuxcnc"), work, "kalman"],
+                           capture_output=True, text=True, stdin=subprocess.DEVNULL)
+        for line in p.stdout.splitlines():
+            mt = re.match(r"(\w+): .*\s(-?\d+)\s+flcomp\.0\.update\.(time|tmax)$", line.strip())
+            if mt:
+                out["hal"].append({"run": mt.group(1), "pin": mt.group(3), "clocks": int(mt.group(2))})
+    return out
+
+
+def flcomp_section(flcomp):
+    rows = medians(flcomp["bench"])
+    md = ["## LinuxCNC `flcomp` (per call in the servo thread)\n",
+          "What `flcomp.N.update` costs per period (docs/linuxcnc.md): `FlComp::update` alone "
+          "(`build/release/linuxcnc/flcomp_bench`, linuxcnc/bench/bench_flcomp.cpp) on the halrun tests' axis "
+          "sliding back and forth, timed one call at a time (bench/harness.hpp); medians over the repetitions. "
+          f"Target (issue 12): the Kalman mode under {FLCOMP_KALMAN_FRACTION:.0%} of a 1 kHz period at the median.\n"]
+    trow, kalman = [], None
+    for name, v in sorted(rows.items()):
+        mt = re.search(r"mode:(\d)/kf_order:(\d)", name)
+        if not mt:
+            continue
+        mode, order = mt.groups()
+        label = FLCOMP_MODES[mode] + (f", order {order}" if mode == "3" else "")
+        if mode == "3" and order == "2":
+            kalman = v["median_ns"]
+        trow.append([label, fmt_ns(v["cpu_ns"]), fmt_ns(v["median_ns"]), fmt_ns(v["p999_ns"]), fmt_ns(v["max_ns"])])
+    md.append(table(["mode", "mean (CPU) [ns]", "median [ns]", "p99.9 [ns]", "max [ns]"], trow))
+    if kalman is not None:
+        frac = kalman / 1e6
+        md.append(f"\nKalman mode (order 2): {fmt_ns(kalman)} ns at the median, {frac:.2%} of a 1 kHz period: "
+                  + ("met" if frac < FLCOMP_KALMAN_FRACTION else "**missed**") + ".\n")
+    if flcomp["hal"]:
+        md.append("\nHAL's own readings of `flcomp.0.update` in the halrun Kalman test (`linuxcnc/tests/hal_loop.py "
+                  "kalman`, last call `.time` and worst call `.tmax`), in CPU clocks (`rtapi_get_clocks`, the TSC; "
+                  "pin reads and writes included). uspace without a PREEMPT_RT kernel on a shared machine: `.tmax` "
+                  "measures the scheduler as much as the component. `kalman_off` is the same loop with mode 0. "
+                  "No test gates on them.\n")
+        md.append(table(["run", "pin", "CPU clocks"], [[h["run"], f"`.{h['pin']}`", h["clocks"]] for h in flcomp["hal"]]))
+    return "\n".join(md) + "\n"
+
+
+def write_page(a, m, rows, context, peers, wp, whole, memory, reps, min_time, sweep, flcomp=None):
     wp_by_case = {}  # work-precision rows per case, in measurement order
     for r in wp:
         wp_by_case.setdefault(f"{r['study']}/{r['case']}", []).append(r)
@@ -625,6 +684,8 @@ against 1 % of the largest x tracking error.
                     [[x["label"], f"{x['rows']} × {x['columns']}", f"{x['maxrss_kB_before_run']/1024:.1f}",
                       f"{x['maxrss_kB']/1024:.1f}"] for x in memory]))
 
+    if flcomp:
+        md.append("\n" + flcomp_section(flcomp))
     md.append("\n## Where a target is missed, why, and what would close it\n")
     md.append(ANALYSIS(rows, rt_cpu, wp_by_case, flat_ratios, worst_comp, speedup, all_wall, all_rss, whole,
                        sweep_by_study))
