@@ -68,3 +68,12 @@ if(FRICTIONLAB_BUILD_BENCHMARKS)
     set_tests_properties(flcomp_bench_smoke PROPERTIES LABELS bench-smoke TIMEOUT 120)
   endif()
 endif()
+
+# Identification on the simulated machine: sweep -> `frictionlab identify --hal` -> flcomp.
+if(FRICTIONLAB_BUILD_TESTS AND FRICTIONLAB_BUILD_APPS AND NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+  add_test(NAME linuxcnc_hal_identify
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/hal_loop.py ${CMAKE_CURRENT_BINARY_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/hal_runs identify)
+  set_tests_properties(linuxcnc_hal_identify PROPERTIES SKIP_RETURN_CODE 77 RESOURCE_LOCK linuxcnc_modules
+                       TIMEOUT 300 LABELS linuxcnc ENVIRONMENT "FRICTIONLAB_CLI=$<TARGET_FILE:frictionlab_cli>")
+endif()
