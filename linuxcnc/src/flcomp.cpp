@@ -17,7 +17,7 @@ extern "C" {
 
 MODULE_AUTHOR("frictionlab");
 MODULE_DESCRIPTION("frictionlab friction compensation (static Eq. 4, disturbance observer, Kalman, adaptive Dahl)");
-MODULE_LICENSE("GPL");
+MODULE_LICENSE("Dual MIT/GPL");  // frictionlab is MIT (LICENSE); loaded into GPL rtapi_app
 
 static int count = 0;
 RTAPI_MP_INT(count, "number of instances (flcomp.0 ...); default 1");

@@ -15,7 +15,7 @@ extern "C" {
 
 MODULE_AUTHOR("frictionlab");
 MODULE_DESCRIPTION("frictionlab simulated axis: mass + friction model, exact integrator");
-MODULE_LICENSE("GPL");
+MODULE_LICENSE("Dual MIT/GPL");  // frictionlab is MIT (LICENSE); loaded into GPL rtapi_app
 
 static int count = 0;
 RTAPI_MP_INT(count, "number of instances (flplant.0 ...); default 1");
