@@ -51,6 +51,11 @@ if(FRICTIONLAB_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
+# LinuxCNC HAL components (docs/linuxcnc.md), when linuxcnc-uspace-dev is installed.
+if(NOT FRICTIONLAB_RT_ONLY)
+  add_subdirectory(linuxcnc)
+endif()
+
 if(FRICTIONLAB_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()

@@ -20,6 +20,7 @@ packages=(
   clang                  # libFuzzer target of the CSV reader (tests/fuzz/; skipped without it)
   libsqlite3-dev         # sweep databases
   libopenmpi-dev openmpi-bin   # sweep over MPI ranks (optional at build time: found or not)
+  linuxcnc-uspace linuxcnc-uspace-dev  # flcomp/flplant HAL components and their halrun tests (linuxcnc/)
 )
 missing=()
 for p in "${packages[@]}"; do
