@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 cmake_minimum_required(VERSION 3.25)
 project(frictionlab VERSION 0.1.0 LANGUAGES CXX
         DESCRIPTION "Friction identification, estimation, compensation and contouring control")

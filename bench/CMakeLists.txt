@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Benchmarks (Google Benchmark): per-period component costs with worst cases, plant integration
 # per simulated second, whole study cases beside their flat baselines. docs/performance.md says
 # how to read them; scripts/performance.py runs them and regenerates that page.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Whole study cases as `frictionlab reproduce` runs them (Scenario::run with the study's own
 // trace setting), one benchmark per case of every registered study, beside the flat baselines.
 // `realtime_factor` is simulated seconds per wall-clock second.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Per-period cost of the controllers, compensators and estimators a servo loop calls, each with
 // the parameters of the study that uses it: one registration function per study's components.
 #include "harness.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Per-period cost of the seed 001 components (control/, estimate/): PID, the Dahl compensator
 // (Eq. 6), the Kalman friction estimator with Gauss-Markov order 1, 2, 3 (Eq. 2), adaptive Dahl
 // (Eq. 7, extended Kalman filter) and adaptive LuGre (Eq. 5), each in the sampled

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Per-period cost of the seed 000 feed-drive components (control/, estimate/, contour/): the
 // disturbance observer (Eq. 3), the static friction compensator (Eq. 4), the contour-error
 // estimate (Eqs. 8-12 with the frame derivatives), SMC and ASMC (Eqs. 13-19), and the whole

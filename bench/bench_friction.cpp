@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Per-call cost of the friction models through the one dispatch every user goes through
 // (friction::Model): force, the bristle/Dahl derivative, and the closed-form frozen-velocity
 // step used by the exact integrator.

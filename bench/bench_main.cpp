@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // frictionlab_bench: Google Benchmark over every loop-path component, plant integration, and
 // whole study cases beside their flat baselines. Before timing anything it checks that each flat
 // baseline reproduces frictionlab's trajectory (and exits 1 if one does not), and records the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Plant integration: one sub-step, one control period (the default 10 sub-steps, or CVODE), and
 // one simulated second, for each plant and integrator. The input is an open-loop sine torque that
 // makes the LuGre contact stick and slip, so the stiff and the smooth phases are both in the

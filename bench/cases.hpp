@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Looking up a registered study's case (scenario and full-duration overrides) by id.
 #include <string>

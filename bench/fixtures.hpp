@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Parameter sets the benchmarks use: the built-in scenarios' values where a scenario exists, so
 // that a benchmark costs what a study's run costs.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Worst-case timing for per-period calls. Google Benchmark's own figure is the mean over a long
 // batch; a servo loop cares about the slow calls too, so every component benchmark also times

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Peak memory and wall time of one scenario run in its own process: loads a built-in scenario
 // (or file) with overrides, runs it as `frictionlab run` does but writes nothing, and prints the
 // recorded rows, the run's wall time (loading excluded) and the peak resident set size of this process (VmHWM in /proc/self/status; getrusage's

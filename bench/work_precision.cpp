@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Work-precision of the plant integrators on the LuGre study cases: for each case and each
 // integrator setting, the error against the tight CVODE reference (rtol 1e-10, atol 1e-12, the
 // project's reference setting) and the cost (median wall time of whole runs).

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Writes OUTPUT: a C++ source that registers every scenarios/*.yaml file as a built-in scenario
 # (frictionlab::studies::register_builtin_files), so built-in scenarios and studies work from any
 # directory and from an installed binary.

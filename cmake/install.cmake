@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Installation: headers, one static library and one export set per layer, and a CMake package
 # whose components are the layers:
 #   find_package(frictionlab REQUIRED COMPONENTS rt)   # Eigen only: firmware, HAL modules

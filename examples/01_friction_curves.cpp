@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // 01: the friction models as plain functions. Prints the steady-sliding curve of a LuGre contact
 // (seed 001's gear train) and of the seed 000 Eq. 4 model, and the LuGre presliding response.
 #include <cstdio>

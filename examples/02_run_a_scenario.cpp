@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // 02: load a built-in scenario, change parameters the way `--set` does, run it, read metrics
 // and signals. The same as `frictionlab run mass_lugre_pid --set feedforward.friction=true`.
 // The built-in scenarios come with the studies of studies/, registered first as the command line

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // 03: your own fixed-rate servo loop, no simulator: each period read the encoder, call the
 // controller stack's step with the period, check its Status, write the torque. The stack is the
 // seed 001 arrangement: PID with a Kalman friction estimator (Gauss-Markov order 2) whose

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Numbered, runnable examples; each is also a test (label: example) so CI keeps them working.
 # Examples that need only the real-time library (see the first lines of each) link frictionlab::rt.
 file(GLOB FRICTIONLAB_EXAMPLES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/[0-9][0-9]_*.cpp)

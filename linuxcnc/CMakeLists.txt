@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # LinuxCNC realtime HAL components (docs/linuxcnc.md): flcomp (friction compensation for a joint)
 # and flplant (a simulated axis). Built when LinuxCNC's uspace headers are installed
 # (linuxcnc-uspace-dev, scripts/setup-debian.sh); each module links frictionlab::rt only.

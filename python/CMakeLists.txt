@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The Python package `frictionlab` (docs/python.md): the same C++ code behind numpy arrays.
 # Built by the normal presets when pybind11 (Debian's pybind11-dev) and Debian's interpreter are
 # found; output to <build>/python/frictionlab/ so that PYTHONPATH=<build>/python imports it.

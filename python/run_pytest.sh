@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Runs pytest with Debian's interpreter; "no tests collected" (exit 5) is a failure, not a pass.
 # usage: run_pytest.sh PYTHON TESTDIR...
 set -u

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: MIT
 """Measures frictionlab's speed and regenerates docs/performance.md.
 
     /usr/bin/python3 scripts/performance.py [--build build/release] [--reps 5] [--quick]

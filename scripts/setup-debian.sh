@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Installs every Debian 12 package frictionlab needs to build, test, benchmark and plot.
 # Idempotent and non-interactive; run as root (or with sudo available).
 set -euo pipefail

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: MIT
 """Sweep throughput and overhead (docs/performance.md, section "Sweeps").
 
 The same 20 cases of the core study (mass_lugre_pid, PID with and without friction feedforward,

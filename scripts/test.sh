@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Builds and runs the whole test suite: the Release build, then the same suite under
 # AddressSanitizer + UndefinedBehaviorSanitizer (set FRICTIONLAB_SKIP_SANITIZE=1 to skip it).
 # Benchmarks run briefly as a smoke test (never a timing gate).

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The library's targets, one per layer; each lists the areas (folders of include/frictionlab/
 # and src/) it owns. Dependencies point down: rt <- sim <- identify, scenario <- study.
 #

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The paper reproductions and the core study: scenario kinds, built-in scenario files and studies,
 # written against the library's public headers like any user's code. Linked by the command line
 # (which registers them in its main), the tests and the benchmarks; not installed as a library.

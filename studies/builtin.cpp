@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The one list of what studies/ registers; the order is the order `frictionlab list` and
 // `frictionlab reproduce` show.
 #include "studies/builtin.hpp"

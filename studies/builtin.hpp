@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Everything the frictionlab command line offers besides the library: the core study and the
 // reproductions of the two seed papers, each a set of scenario kinds, built-in scenario files

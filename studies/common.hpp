@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Small helpers the studies share for turning recorded signals into metrics and figures.
 #include <algorithm>

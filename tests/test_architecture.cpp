@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The architecture as a test: every #include of the library, the studies and the command line
 // points down the layers of docs/architecture.md, the real-time areas include nothing but the
 // standard library, Eigen and each other, no library code includes the studies, and the umbrella

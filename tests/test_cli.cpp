@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The frictionlab command line end to end.
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Paths, moving frame and contour-error estimates (seed 000 Eqs. 6-12, 20-21).
 #include <gtest/gtest.h>
 

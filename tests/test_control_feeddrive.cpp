@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The feed-drive contouring stack of seed 000 (Eqs. 5, 13-19) in closed loop: nominal behaviour,
 // unit-scaling invariance, the adaptive gain, and the open points of the pitfalls note.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // PID of seed 001 Eq. 9 (known answers, anti-windup, no allocation), the gear-train plant
 // (Eqs. 10-13) cross-checked against the estimators' two-body model, and the controller stack.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Fixed-step plant integration converges to the CVODE (BDF, tight tolerance) reference on a
 // closed-loop LuGre stick-slip case: a 1 kg mass under PID tracking a slow sine whose peak
 // velocity is comparable to the Stribeck velocity, so the mass sticks at each reversal.

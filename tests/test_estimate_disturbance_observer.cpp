@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Disturbance observer of seed 000 Eq. 3 (stable form): time constants against its gains,
 // exact sampled response, the printed sign's instability, and the PD + observer of Eq. 2.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Friction estimators of seed 001: the KF estimator (Eq. 2, orders 1-3, rigid and two-body), the
 // adaptive Dahl EKBF (Eq. 7), the adaptive LuGre (Eq. 5) and the Dahl compensator (Eq. 6).
 // Known answers, seeded random property runs (count: FRICTIONLAB_PROPERTY_RUNS, default 20),

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Generic Kalman algorithms: matrix exponential and ZOH/Van Loan discretisation against closed
 // forms, the steady gain against the algebraic Riccati solutions (computed independently here),
 // and the discrete form converging to Kalman-Bucy as the period shrinks.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Friction models: analytic steady states, the bristle bound, dissipation, level zero.
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Hostile inputs (issue 10, part B): nothing non-finite is called success, runs are bounded before
 // they start, input semantics (duplicates, empty values, locations, number spellings), degenerate
 // timing, and the feed drive's per-axis viscous compensation.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Hostile CSV logs and data for `identify` (issue 10, part A): the RFC 4180 reader, what is
 // refused and what is skipped, scales near 1e297, a single speed, 10^6 rows, and a newline in
 // the file name.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Hostile-input regression tests for outputs (issue 10, part A): no shell or gnuplot injection
 // through paths or labels, only regular files replaced, outputs whole or absent (temporary files
 // removed on failure and on SIGINT/SIGTERM), a manifest written last, one run per --out, --out

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Friction identification of seed 000 Sec. II: the Eq. 4 fit, identifiability, the simulated
 // constant-velocity sweep, and CSV input.
 #include <gtest/gtest.h>

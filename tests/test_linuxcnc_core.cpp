@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The period logic of the LinuxCNC components (linuxcnc/src/flcomp_core.hpp, flplant_core.hpp)
 // without HAL, and the estimators' run-time retune(): no allocation per period or per retune,
 // invalid values refused with status < 0 and output 0, the estimate kept across a retune, and

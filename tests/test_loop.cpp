@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The sampled loop: determinism, divergence reports, level-zero friction, no allocation on the
 // per-period path of the plant integration, sensors.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Metrics against closed forms.
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // `reproduce` gives bit-identical results for any --jobs: every study (quick durations), run
 // with one worker and with two, must write byte-identical results.json, report.md and trace
 // CSVs (which hold every recorded signal at full round-trip precision).

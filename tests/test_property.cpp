@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Seeded random property test over valid scenarios of every simulating kind: every run either
 // succeeds with a finite trace or reports a divergence (with a time and no "nan" in the message),
 // and running the same scenario twice gives identical results (determinism).

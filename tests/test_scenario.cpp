@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Scenario files: every error names file, line, key, the bad value and what is allowed.
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Seed 001 end to end: ekbf-sim through the friction level zeros with every integrator offered
 // (rk4 refused with a clear message), the fixed-step path against the tight-tolerance CVODE
 // reference (computed here, not taken from the paper), and short runs of both studies.

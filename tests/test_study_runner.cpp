@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The study runner: a case that fails is reported as failed while the other cases and studies
 // still run and report (exit status 1), reports keep study order whichever study's cases finish
 // first, and a report sees its cases' results in the study's case order.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // `frictionlab sweep` end to end: the same table from every engine, crash and resume, refusals,
 // bad specs; and the library's case numbering.
 #include <gtest/gtest.h>

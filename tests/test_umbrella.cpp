@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Every public header in one translation unit (frictionlab/frictionlab.hpp): names defined by two
 // headers, or headers that need another included first, fail to compile here. The contracts of
 // every model are checked once more side by side.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The command line: main.cpp and one file per verb (commands.hpp).
 file(GLOB FRICTIONLAB_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(frictionlab_cli ${FRICTIONLAB_CLI_SOURCES})

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The command line's verbs, one file each: each adds its subcommand (options bound to its own
 // state) and returns what runs it. main.cpp parses, runs the chosen verb and maps exceptions to

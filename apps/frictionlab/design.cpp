@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // `frictionlab design-experiment SPEC.yaml`: candidate presliding experiments simulated on a
 // nominal model with the user's sensor, the standard errors a fit would report predicted before
 // anyone runs them, the parameters each leaves undetermined and why, and a ranking

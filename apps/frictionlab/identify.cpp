@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // `frictionlab identify LOG.csv`: seed 000's Eq. 4 fitted to a user's log, with uncertainty, a
 // scenario-ready YAML snippet and, with --hal, the `setp` lines for LinuxCNC's flcomp
 // (docs/linuxcnc.md) in the joint's units.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // `frictionlab identify presliding LOG.csv`: the dynamic friction parameters (LuGre σ0, σ1; GMS
 // stiffnesses) fitted to a (time, position, friction force) log, with standard errors,
 // correlations and identifiability verdicts (identify/presliding_fit.hpp).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // `frictionlab list` and `frictionlab describe KIND`: what is registered, and every field of a kind.
 #include <iostream>
 #include <memory>

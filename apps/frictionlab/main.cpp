@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // frictionlab command line: run a scenario, list built-ins, reproduce studies, identify friction.
 // Each verb is a file of its own (commands.hpp). Exit status: 0 success, 1 a run failed (e.g.
 // diverged, or an output could not be written), 2 bad input (including an output that may not be

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // `frictionlab reproduce [STUDY...]`: the studies, their reports beside the papers' numbers.
 #include <algorithm>
 #include <memory>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // `frictionlab run SCENARIO`: one scenario, its trace, summary and figures.
 #include <filesystem>
 #include <iostream>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Reading a user's YAML file into a described struct (core/fields.hpp) with the scenario layer's
 // field-list reader: unknown keys, bad values and out-of-range numbers are InvalidParameter with

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // `frictionlab sweep SPEC --db DB`: parameter studies and Monte Carlo (threads, MPI, shards), and
 // `sweep merge | status | export | report` on the database (frictionlab/sweep/sweep.hpp).
 #include <unistd.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Flat baselines: for one case per study, the same equations written straight through in one
 // function, with plain doubles and no abstraction (no friction::Model dispatch, no plant or

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Flat baseline of core-lugre-ff/pid: 1 kg mass, LuGre friction (seed 001 Eqs. 3-4), encoder
 // quantisation, PID on the measured error with acceleration feedforward, the exact-bristle
 // integrator (predictor-corrector frozen velocity, 10 sub-steps), every signal recorded per

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Flat baseline of ekbf-rig/unloaded_0.3Hz_pid_trial1 (seed 001 Sec. 3.1, uncompensated): the
 // DC-motor-driven disk (Eqs. 1, 8) as one inertia with LuGre friction at constant level, started
 // at the reference's offset, a 1000-count encoder (nearest rounding), PID of Eq. 9 with

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Flat baseline of ekbf-sim/A4.36mrad_pid (seed 001 Sec. 3.2, uncompensated): the two-body gear
 // train of Eqs. 10-13 with LuGre friction at the load whose level follows Eqs. 14-15, an ideal
 // load-angle sensor, PID of Eq. 9 with acceleration feedforward, the exact-bristle integrator

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Flat baseline of feeddrive/smc (seed 000, SMC without compensator or observer): the biaxial
 // feed drive of Eq. 1 with LuGre friction per axis, the 0.025 µm encoders, the contour-error
 // estimate of Eqs. 6-12 with its derivatives, the sliding-mode contouring law of Eqs. 13-16 and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Flat baseline of feeddrive-ident/paper_encoder (seed 000 Sec. II): the constant-velocity sweep
 // in one function. For each speed, both directions, from rest: the biaxial feed drive with LuGre
 // friction per axis, a 0.025 µm encoder, PD + disturbance observer (Eq. 2, Eq. 3 in its stable

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: MIT
 """Peer baselines: study cases written as a Python user would write them.
 
   core      core-lugre-ff/pid: a 1 kg mass with LuGre friction (seed 001 Eqs. 3-4), PID on the

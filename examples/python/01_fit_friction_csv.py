@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
 """Fit seed 000's Eq. 4 to a CSV log of steady-state (velocity, force) points and plot the curve.
 
     python3 examples/python/01_fit_friction_csv.py [LOG.csv] [--out DIR]

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
 """Run a built-in scenario from Python and plot its trace.
 
     python3 examples/python/02_run_and_plot.py [--out DIR]

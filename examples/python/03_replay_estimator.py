@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
 """Replay a Kalman friction estimator over a drive log (here a simulated one) and plot it.
 
     python3 examples/python/03_replay_estimator.py [--out DIR]

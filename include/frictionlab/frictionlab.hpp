@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Every public header of frictionlab (docs/architecture.md lists them by target). Including it in
 // one translation unit is a test that the headers fit together (tests/test_umbrella.cpp).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Every public header of frictionlab::rt, the real-time library (C++ standard library and Eigen
 // only): friction models, plants' equations, paths, contour estimation, estimators, controllers,

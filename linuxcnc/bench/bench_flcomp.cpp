@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Per-call cost of flcomp's period function (FlComp::update, the code flcomp.N.update runs after
 // reading its pins) in each mode, on the test axis of linuxcnc/tests/hal_loop.py sliding back
 // and forth: Google Benchmark's mean plus the one-by-one median, p99.9 and maximum

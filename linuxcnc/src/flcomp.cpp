@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // flcomp: frictionlab's friction compensation as a LinuxCNC realtime HAL component, one
 // instance per joint, wired beside the joint's `pid` (docs/linuxcnc.md). The period logic is
 // FlComp (flcomp_core.hpp); this file creates the pins, reads each once per period and writes

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The servo-period logic of the `flcomp` HAL component, without HAL: one joint's friction
 // compensation from frictionlab's own classes (the same code the simulations run). The HAL

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // flplant: a frictionlab plant (one axis, mass + friction model, exact integrator) as a LinuxCNC
 // realtime HAL component, so a servo loop (siggen -> pid -> flcomp) runs without hardware.
 // The period logic is FlPlant (flplant_core.hpp); this file creates the pins and reads each once.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The servo-period logic of the `flplant` HAL component, without HAL: one simulated axis,
 //

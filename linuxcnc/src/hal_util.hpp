@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Small helpers shared by the frictionlab HAL components: instance names from count=/names=,
 // pin creation with a message on failure, and objects built in rtapi_app_main.

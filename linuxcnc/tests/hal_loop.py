@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: MIT
 """Headless halrun tests of flcomp and flplant (docs/linuxcnc.md, issue 12).
 
 A simulated axis in a 1 kHz HAL thread:  siggen -> pid -> flplant, with flcomp's output in

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The halrun test loop of hal_loop.py without HAL: siggen's sine and scaled cosine, flplant,
 // flcomp and a PD + FF2 position controller with pid's bias input, called in the thread's order
 // (siggen, flplant, flcomp, pid), with the same FlPlant and FlComp code the modules run. Writes

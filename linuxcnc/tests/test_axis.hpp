@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The test axis of linuxcnc/tests/hal_loop.py (mm, N, s) for the C++ tests and the benchmark:
 // 2 kg = 0.002 N s²/mm on a LuGre contact (Tc 10 N, Ts 15 N, vs 10 mm/s, σ0 100 N/mm,

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
 """Speed of the Python package (a benchmark, not a test): docs/python.md and docs/performance.md.
 
     PYTHONPATH=build/release/python /usr/bin/python3 python/bench/bench_python.py [--reps 7]

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """frictionlab: friction identification, estimation, compensation and contouring control.
 
 The same C++ code as the ``frictionlab`` command line, with the same validation and numbers:

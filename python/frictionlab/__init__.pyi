@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Typing stubs for frictionlab (the API of __init__.py; units in the docstrings there).
 import os
 from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Friction models (friction/model.hpp), built through the scenario files' field lists.
 
     m = friction.model("stribeck", positive={"beta1": 1.0, "beta2": 1.5, "v_o": 0.01})

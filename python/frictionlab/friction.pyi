@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Typing stubs for frictionlab.friction. v [m/s] (or rad/s), forces [N] (or N m), t [s].
 from typing import Any, Dict, Mapping, Optional, Tuple, Union, overload
 

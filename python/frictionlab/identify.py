@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Identification: the Eq. 4 fit of the command line's ``identify`` on arrays."""
 from __future__ import annotations
 

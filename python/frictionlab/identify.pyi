@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Typing stubs for frictionlab.identify.
 from typing import Dict, Optional
 

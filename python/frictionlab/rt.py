@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Step objects of the real-time classes (frictionlab::rt), for teaching, prototyping and replaying
 logs. ``status = obj.step(...)`` advances one sample (0 ok, 1 limited, < 0 error: status_name);
 ``obj.replay(period, **arrays)`` runs the same C++ loop over whole arrays, the GIL released, and

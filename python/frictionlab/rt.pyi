@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Typing stubs for frictionlab.rt. Status: 0 ok, 1 limited, -1 invalid input, -2 numerical failure.
 from typing import Any, Dict, Mapping, Optional, Tuple
 

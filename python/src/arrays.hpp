@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The one place where C++ memory and numpy arrays meet (a move to nanobind changes this file
 // and errors.*, not the bindings): read-only views of memory a heap object owns, contiguous

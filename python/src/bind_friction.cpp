@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // frictionlab.friction: the models of friction/model.hpp built from a dict through their field
 // lists, steady_force over arrays of any shape, response of the dynamic models along a history.
 #include <pybind11/pybind11.h>

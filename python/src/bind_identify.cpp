@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // frictionlab.identify: the Eq. 4 fit of identify/stribeck_fit.hpp (the command line's
 // `identify`) on arrays.
 #include <pybind11/pybind11.h>

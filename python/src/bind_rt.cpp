@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // frictionlab.rt: step objects over the real-time classes. Each has `step(...)` (one sample,
 // returns the Status as an int: 0 ok, 1 limited, < 0 error) and `replay(period, **arrays)`, the
 // same loop over whole logged arrays in C++ with the GIL released.

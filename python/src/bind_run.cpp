@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // run, load, describe, list, reproduce: the command line's verbs.
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The areas of the extension module, one translation unit each (module.cpp calls them in order).
 #include <pybind11/pybind11.h>

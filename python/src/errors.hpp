@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The one place where C++ exceptions become Python exceptions:
 //   frictionlab::InvalidParameter -> frictionlab.InvalidParameter (a ValueError), text unchanged

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The extension module frictionlab._frictionlab; the package's __init__.py re-exports it.
 #include <pybind11/pybind11.h>
 

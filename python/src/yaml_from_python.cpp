@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "yaml_from_python.hpp"
 
 #include <cmath>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Python dicts and keyword arguments read through the same field lists as a scenario file: the
 // object is turned into a YAML node (numbers in shortest round-trip form, inf as .inf) and read

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """examples/python: each example runs and writes its figure."""
 import os
 import subprocess

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """frictionlab.friction: models through the field lists, vectorised steady_force, response."""
 import math
 

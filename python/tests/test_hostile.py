@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Hostile input: every call raises a Python exception (never crashes the interpreter)."""
 import numpy as np
 import pytest

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """frictionlab.identify.fit_stribeck against known parameters and the command line."""
 import subprocess
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The documented install route: a --system-site-packages venv and cmake --install --component python."""
 import os
 import pathlib

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """frictionlab.rt step objects: replay over a simulated log reproduces the in-loop estimate."""
 import numpy as np
 import pytest

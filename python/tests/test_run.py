@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """frictionlab.run / load / list / describe / reproduce against the command line."""
 import csv
 import filecmp

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "frictionlab/control/smc_contouring.hpp"
 
 #include "frictionlab/core/validate.hpp"

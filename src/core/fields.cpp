@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "frictionlab/core/fields.hpp"
 
 #include <charconv>

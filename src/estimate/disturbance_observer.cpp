@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "frictionlab/estimate/disturbance_observer.hpp"
 
 #include "frictionlab/core/validate.hpp"

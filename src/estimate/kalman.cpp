@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The explicit instantiations that estimate/kalman.hpp declares extern.
 #include "frictionlab/estimate/kalman.hpp"
 

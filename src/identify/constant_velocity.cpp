@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "frictionlab/identify/constant_velocity.hpp"
 
 #include <cmath>

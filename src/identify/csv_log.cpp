@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "frictionlab/identify/csv_log.hpp"
 
 #include <cerrno>

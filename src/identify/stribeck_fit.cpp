@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "frictionlab/identify/stribeck_fit.hpp"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "frictionlab/io/csv.hpp"
 
 #include <cstdio>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "frictionlab/io/files.hpp"
 
 #include <fcntl.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "frictionlab/io/process.hpp"
 
 #include <fcntl.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "frictionlab/metrics/metric.hpp"
 
 #include <stdexcept>

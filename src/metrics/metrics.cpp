@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "frictionlab/metrics/metrics.hpp"
 
 #include <algorithm>

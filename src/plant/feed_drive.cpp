@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "frictionlab/plant/feed_drive.hpp"
 
 #include "frictionlab/core/validate.hpp"

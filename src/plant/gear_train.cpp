@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "frictionlab/plant/gear_train.hpp"
 
 #include "frictionlab/core/validate.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "frictionlab/plant/inertia.hpp"
 
 #include "frictionlab/core/validate.hpp"

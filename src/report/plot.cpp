@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "frictionlab/report/plot.hpp"
 
 #include <cmath>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "frictionlab/scenario/scenario.hpp"
 
 #include <yaml-cpp/yaml.h>

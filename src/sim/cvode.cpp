@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "frictionlab/sim/recorder.hpp"
 
 #include <cmath>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "frictionlab/study/pool.hpp"
 
 #include <algorithm>

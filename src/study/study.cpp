@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "frictionlab/study/study.hpp"
 
 #include <unistd.h>

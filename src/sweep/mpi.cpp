@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The MPI engine: rank 0 opens the database, deals one case at a time to whichever rank asks
 // (a worker's request carries its previous result), and is the only writer.
 #include <cstdlib>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // `sweep report`: per grid point statistics, figures and the best and worst cases.
 #include <algorithm>
 #include <charconv>

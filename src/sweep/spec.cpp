@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "frictionlab/sweep/spec.hpp"
 
 #include <yaml-cpp/yaml.h>

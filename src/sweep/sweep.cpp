@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "frictionlab/sweep/sweep.hpp"
 
 #include <unistd.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The core study `core-lugre-ff`: the scenario kind `mass_pid` (a mass or inertia with any friction
 // model under PID with acceleration and friction feedforward) and the metrics it computes.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The core's built-in study: a mass with LuGre friction under PID tracking a sine, with and
 // without a model-based friction feedforward, compared side by side.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The study `presliding-ident` (issue 15): LuGre σ0, σ1 identified from simulated presliding
 // experiments on the classic LuGre set (Canudas de Wit et al. 1995) and on seed 001's gear-train

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Scenario kind `presliding_ident`: one presliding experiment simulated on a LuGre contact
 // (identify/experiment_design.hpp), measured by the sensor (quantised, noisy, seeded), and σ0, σ1
 // fitted from a start away from the truth (identify/presliding_fit.hpp), with the verdicts, the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Study `presliding-ident`: LuGre σ0, σ1 fitted to simulated presliding experiments on the
 // classic LuGre set and on seed 001's gear-train contact, with an ideal sensor, with encoder
 // quantisation, with quantisation and noise, and one deliberately uninformative experiment.

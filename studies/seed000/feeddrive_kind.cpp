@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Scenario kind `feeddrive` (seed 000 Sec. III-IV): the biaxial feed drive on a planar path under
 // SMC or ASMC with the Eq. 4 compensator and the disturbance observer, and its metrics.
 #include <algorithm>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Study `feeddrive` (seed 000 Sec. IV): SMC, SMCFD, ASMC and ASMCFD on the circle of Eq. 20, each open
 // point of the paper varied alone, and the main cases again on a plant with an unmodelled Stribeck
 // effect; the report sets the percentage changes beside the paper's.

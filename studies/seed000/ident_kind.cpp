@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Scenario kind `feeddrive_ident` (seed 000 Sec. II): the constant-velocity sweeps under PD + disturbance
 // observer on the feed drive, the Eq. 4 fit with its uncertainty, and the plant's true curve.
 #include <array>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Study `feeddrive-ident` (seed 000 Sec. II): the constant-velocity identification on the paper's plant
 // and on a plant with a Stribeck effect, each with an ideal sensor, the encoder, and encoder + noise.
 #include <algorithm>

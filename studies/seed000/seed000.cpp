@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Seed 000: the biaxial feed drive's scenario kinds and studies, registered together.
 #include "studies/seed000/seed000.hpp"
 

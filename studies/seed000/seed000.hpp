@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Seed 000 (the biaxial CNC feed drive): scenario kinds `feeddrive` (SMC/ASMC contouring with the
 // Eq. 4 compensator and the observer, Sec. III-IV) and `feeddrive_ident` (the constant-velocity

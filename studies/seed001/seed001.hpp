@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Seed 001 (Ramasubramanian & Ray 2007): scenario kinds `ekbf_rig` (the DC-motor inertia rig of
 // Sec. 3.1, simulated) and `ekbf_sim` (the two-body gear train of Sec. 3.2), their configs and

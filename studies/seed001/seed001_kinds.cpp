@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Registration of the scenario kinds ekbf_rig and ekbf_sim and of the seed 001 studies.
 #include "frictionlab/scenario/kind.hpp"
 #include "studies/seed001/seed001.hpp"

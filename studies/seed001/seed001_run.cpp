@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Run functions of the scenario kinds ekbf_rig and ekbf_sim: build the plant and the controller
 // stack a config names, run the sampled loop, and compute the metrics the studies compare.
 #include <cmath>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Studies ekbf-sim (seed 001 Sec. 3.2, Fig. 4) and ekbf-rig (Sec. 3.1, Table 1 and Fig. 3): lists
 // of cases over scenarios/ekbf_sim.yaml and scenarios/ekbf_rig.yaml, and reports that set our
 // numbers beside the paper's.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # A separate project that uses an installed frictionlab through find_package (all components).
 cmake_minimum_required(VERSION 3.25)
 project(frictionlab_consumer LANGUAGES CXX)

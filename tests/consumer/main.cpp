@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Uses the installed package through find_package(frictionlab): registers a scenario kind of its
 // own (the public way to add one), loads a scenario of that kind from YAML text with an override,
 // runs it through the simulator, and checks the LuGre steady force against its closed form.

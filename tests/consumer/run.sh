@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Installs the build tree into a temporary prefix, then configures, builds and runs two consumer
 # projects against it with the same compiler flags (e.g. the sanitizers):
 #  - consumer/     find_package(frictionlab): every layer, a scenario kind of its own

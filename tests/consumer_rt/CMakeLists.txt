@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # A separate project that embeds only the real-time library: find_package(frictionlab COMPONENTS rt)
 # finds Eigen and nothing else, and frictionlab::rt links nothing but the C++ runtime. It builds
 # examples/03_servo_loop.cpp, the same source the in-tree example builds.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // libFuzzer target for the CSV reader (io/csv.hpp), built with Debian's clang when it is found
 // (tests/CMakeLists.txt). Checks, for any input: the reader either returns records or throws
 // CsvError (nothing else, no crash, no sanitizer report); every field respects the limits; and

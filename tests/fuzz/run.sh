@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # A short libFuzzer run of FUZZER over the checked-in CORPUS (ctest): RUNS inputs, new ones kept in
 # a scratch folder (never in the source tree). Usage: run.sh FUZZER CORPUS SCRATCH RUNS
 set -eu

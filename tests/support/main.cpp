@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The test executables' main: the built-in studies' kinds, scenario files and studies are
 // registered (as the command line does) before any test runs.
 #include <gtest/gtest.h>

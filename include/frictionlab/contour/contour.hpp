@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Contour-error estimation for planar paths, seed 000 Eqs. 6-12, and the exact contour error.
 //

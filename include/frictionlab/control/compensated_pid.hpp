@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Period: T is passed on to the PID and the compensator, whose headers state their rule.
 // The controller stack of seed 001 Fig. 1: a sine reference, a friction compensator or

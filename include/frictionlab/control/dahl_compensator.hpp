@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Period: the exact Dahl advance over T is closed form; any T costs the same.
 // Dahl friction compensator after Walrath, seed 001 Sec. 2.2.2, Eq. 6:

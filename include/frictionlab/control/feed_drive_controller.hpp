@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Period: the stack passes T to its parts (smc_contouring.hpp, disturbance_observer.hpp); any T
 // costs the same.

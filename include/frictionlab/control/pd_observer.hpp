@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Period: the PD law uses T in closed form; the observer's rule is in disturbance_observer.hpp.
 // PD position control with a disturbance observer, seed 000 Eq. 2, one axis (used for the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // PID position control with acceleration feedforward and friction compensation at the input,
 // seed 001 Eq. 9 (the unknown −T_f of the printed equation is the plant's own friction):

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // What sim::simulate (and a user's own servo loop) asks of a sampled controller stack for a plant
 // P: the whole per-period computation from the measured outputs to the plant's inputs.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Period: T enters the Euler adaptation of K_c only; any T costs the same.
 // Sliding-mode contouring control with a nonlinear sliding surface, seed 000 Eqs. 13-19.

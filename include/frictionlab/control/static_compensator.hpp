@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Static friction compensator of seed 000 Eq. 4, one axis:
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Errors thrown off the real-time path: parameter validation, configuration, file I/O.
 #include <stdexcept>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The lifecycle every stateful real-time class shares (the contract behind each model's
 // `static_assert`):

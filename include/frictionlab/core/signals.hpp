@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // A logged signal: its name and unit, declared once by whatever produces it (a plant's state
 // names, a controller's `signals()`, an estimator's `signal_names`). The simulator's recorder,

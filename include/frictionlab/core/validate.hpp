@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Validation driven by the field lists (fields.hpp), done once, off the loop.
 //

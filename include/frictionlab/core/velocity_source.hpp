@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Which velocity a compensator or observer uses: the reference velocity (noise-free, changes
 // sign exactly at a reversal) or the velocity measured from the encoder (what the axis does).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The real-time twin of validate() (validate.hpp): checks every numeric field of a described
 // parameter struct against its Range, recursing into nested structs, without building a message,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Adaptive Dahl model (ADM), seed 001 Sec. 2.2.3, Eq. 7: an extended Kalman-Bucy filter on the
 // body's mechanics, the Walrath-Dahl friction state (Eq. 6) and the Coulomb level as a

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Period: RK4 in a fixed number of sub-steps of T; any T costs the same.
 // Adaptive LuGre compensator (ALM), seed 001 Sec. 2.2.1, Eq. 5, after Canudas de Wit and

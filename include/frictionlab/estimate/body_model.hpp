@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Mechanical models the friction estimators are built on (the "well-known rigid-body dynamics"
 // of seed 001 Sec. 2.1), written as linear systems with the friction torque T_f as an extra

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Disturbance observer of seed 000 Eq. 3, for one axis m q̈ = f − d (Eq. 1), in a stable form.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The "KF estimator" of seed 001 Sec. 2.1, Eq. 2: the body's mechanics with the friction torque
 // appended as a Gauss-Markov chain of order n, driven by white noise:

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Generic fixed-size Kalman filtering, kept apart from any system model (estimators in this
 // folder build their model matrices and call these algorithms).

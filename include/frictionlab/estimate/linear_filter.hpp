@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // A Kalman filter over a linear model whose A matrix may switch between a few modes chosen from
 // the current estimate (the adaptive Dahl EKBF switches on sgn(ω̂); the KF estimator has one

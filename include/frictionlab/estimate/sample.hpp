@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // What a friction estimator or compensator sees each control period (seed 001 Fig. 1): the
 // measured angle, a velocity estimate, the tracking error, the reference velocity and the total

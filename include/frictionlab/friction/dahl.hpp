@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Dahl friction in Walrath's first-order form, seed 001 Eq. 6:
 //

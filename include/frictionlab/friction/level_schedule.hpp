@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Friction level schedule λ(t): a dimensionless factor that scales the Coulomb and static levels
 // of any friction model (Tc, Ts for LuGre/Dahl/Coulomb; β1, β2 for the Eq. 4 static model).

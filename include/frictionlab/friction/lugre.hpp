@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // LuGre dynamic friction, seed 001 Eqs. 3-4 (Canudas de Wit, Olsson, Åström, Lischinsky 1995):
 //

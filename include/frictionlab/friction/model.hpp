@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // A friction contact: one of the models of this folder, chosen at configuration time, plus its
 // level schedule λ(t). This is the single description of friction that the simulated plants,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Static friction with Stribeck effect, seed 000 Eq. 4:
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The constant-velocity friction experiment of seed 000 Sec. II (offline: allocates, throws).
 //

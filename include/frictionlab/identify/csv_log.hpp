@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Reading (velocity, friction force) points from a user's CSV log for `frictionlab identify`
 // (offline: allocates, throws).

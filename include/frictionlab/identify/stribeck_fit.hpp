@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Nonlinear least-squares fit of the static friction model of seed 000 Eq. 4 to steady-state
 // (velocity, friction) points (offline: allocates, throws).

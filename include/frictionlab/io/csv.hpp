@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // An RFC 4180 CSV record reader (offline: allocates, throws).
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Output files are whole or absent. Every file is written to a temporary name beside the target
 // (`<name>.tmp.<pid>`, created exclusively, never following a symlink), checked, and renamed into

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Running another program without a shell: an argument vector (argv[0] searched on PATH), never a
 // command line, so no user string is ever parsed by /bin/sh. Its stdin and stdout are file

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Metrics declared once: a Metric is a name (stable, with its unit in the name, e.g.
 // "rms_error_rad"), a unit and a meaning. A scenario kind lists the metrics it computes when it

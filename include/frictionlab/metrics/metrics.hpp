@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Metrics over recorded signals (offline, after a run).
 //

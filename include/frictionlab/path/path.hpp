@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Planar reference paths r(t) with analytic time derivatives up to third order.
 //

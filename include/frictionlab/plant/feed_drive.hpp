@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Biaxial feed drive of seed 000 (Eq. 1): two decoupled table axes i = x, y,
 //

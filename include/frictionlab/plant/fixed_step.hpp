@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Fixed-step integration of a plant over one step h with the input held (the schemes that
 // sim::PlantIntegrator selects as `rk4` and `exact`; sim/integrator.hpp documents when to use

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Two-body gear train (a gun turret after Teolis), seed 001 Eqs. 10-13:
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // A single inertia (or mass) driven by a motor, seed 001 Eqs. 1 and 8:
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // What every continuous plant provides, and the one place where friction enters its dynamics.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Figures: a figure is one or more panels stacked vertically, each with named series. Rendering
 // writes <stem>.png and <stem>.svg with gnuplot (data inline in the script), atomically.

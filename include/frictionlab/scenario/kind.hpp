@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Adding a scenario kind: a Config's field list turned into YAML parsing, validation, the JSON
 // of every parameter used and `describe`, and a run function.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Scenario files: a YAML file names its `kind` and gives that kind's Config, a struct with a
 // field list (core/fields.hpp). One field list drives parsing, validation, the JSON of every

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Plant integration between two samples (the input held constant, zero-order hold).
 //

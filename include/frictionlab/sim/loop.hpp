@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The sampled loop: a continuous plant, position sensors, and a sampled controller stack
 // (estimator + compensator + controller) with zero-order hold. The simulator owns time.

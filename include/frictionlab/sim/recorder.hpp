@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // A recorder of named signals with units: one column per signal, one row per recorded instant.
 // Columns are declared before the run; rows are reserved up front so recording never reallocates

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Position sensors of the simulator (not part of the real-time library).
 //

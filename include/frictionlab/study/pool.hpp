@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The thread pool of `reproduce` and `sweep`: `jobs` threads take tasks 0, 1, 2, ... in order
 // from a shared counter until `count` are taken or `stop()` says so. Each task runs on one

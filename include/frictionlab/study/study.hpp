@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // A study is data: a list of cases (a built-in scenario plus overrides), and a report function
 // that turns the cases' metrics and traces into tables (ours beside the paper's) and figures.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // A sweep spec: a base scenario, the keys it varies (a grid and random draws), how many noise
 // seeds per point, and what to keep. YAML, validated whole before any case runs; every error

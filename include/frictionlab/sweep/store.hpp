@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The sweep database (SQLite 3, one file, one writer):
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Running a sweep (spec.hpp) into its database (store.hpp), and reading it back.
 //
