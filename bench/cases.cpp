@@ -16,7 +16,9 @@ study::Case find_case(const std::string& study_name, const std::string& id) {
 }
 
 double simulated_seconds(const nlohmann::json& p) {
-  if (p.contains("experiment") && p["experiment"].contains("speeds")) {  // a constant-velocity sweep
+  // a constant-velocity sweep of seed 000 (presliding experiments have speeds too, in other terms)
+  if (p.contains("experiment") && p["experiment"].contains("speeds") &&
+      p["experiment"].value("both_directions", nlohmann::json()).is_boolean()) {
     const auto& e = p["experiment"];
     const double runs = static_cast<double>(e["speeds"].size()) * (e["both_directions"].get<bool>() ? 2.0 : 1.0);
     return runs * (e["settle_time"].get<double>() + e["average_time"].get<double>());

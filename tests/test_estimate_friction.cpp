@@ -307,6 +307,7 @@ TEST(Estimators, NoAllocationPerPeriod) {
   FrictionKf<RigidBody, 3> k3(kRig, kf_params(3, 2e-4, 3e-6));
   auto pc = kf_params(2, 300, 3e-12);
   pc.filter.form = FilterForm::kContinuous;
+  pc.filter.substeps = 20;  // RK4 stable on the gear's mesh mode (‖A‖ T = 15 at 1 ms) over four calls
   FrictionKf<TwoBody, 2> k2c(kGear, pc);
   FrictionKf<TwoBody, 3> k3g(kGear, kf_params(3, 300, 3e-12));
   AdaptiveDahl<TwoBody> adm(kGear, AdaptiveDahlParams{});

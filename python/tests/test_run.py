@@ -192,8 +192,8 @@ def test_reproduce_jobs_2_equals_jobs_1(tmp_path):
     files = _tree(outs[0])
     assert files and files == _tree(outs[1])
     for f in files:
-        if f.suffix in (".png", ".svg"):
-            continue  # figures are rendered by gnuplot from the same data
+        if f.suffix in (".png", ".svg") or f.name == "manifest.json":
+            continue  # figures: rendered by gnuplot from the same data; the manifest names its --out
         assert filecmp.cmp(outs[0] / f, outs[1] / f, shallow=False), f
     with pytest.raises(ValueError):
         fl.reproduce(["core-lugre-ff"], jobs=0, out=tmp_path / "bad")
