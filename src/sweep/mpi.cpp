@@ -75,14 +75,8 @@ RunSummary run_rank0(const Spec& spec, const RunOptions& options, int size) {
   MPI_Bcast(&ok, 1, MPI_INT, 0, MPI_COMM_WORLD);
   if (!ok) throw InvalidParameter(error);
 
-  const auto done = store->finished();
-  std::vector<std::size_t> todo;
-  const auto order = deal_order(spec, options.shard);
-  for (auto i : order)
-    if (!done.count(i)) todo.push_back(i);
   RunSummary sum;
-  sum.total = order.size();
-  sum.skipped = order.size() - todo.size();
+  const std::vector<std::size_t> todo = cases_to_run(spec, options.shard, store->finished(), sum);
 
   auto stopped = [&] { return options.stop && options.stop->load(); };
   std::size_t next = 0, failed_now = 0;

@@ -114,6 +114,17 @@ CaseRow run_case(const Spec& spec, const Case& c, int rank) {
   return r;
 }
 
+std::vector<std::size_t> cases_to_run(const Spec& spec, const Shard& shard, const std::set<std::size_t>& done,
+                                      RunSummary& summary) {
+  const auto order = deal_order(spec, shard);
+  std::vector<std::size_t> todo;
+  for (auto i : order)
+    if (!done.count(i)) todo.push_back(i);
+  summary.total = order.size();
+  summary.skipped = order.size() - todo.size();
+  return todo;
+}
+
 std::vector<std::size_t> deal_order(const Spec& spec, const Shard& shard) {
   std::vector<std::size_t> order;
   for (std::size_t i = shard.index; i < spec.case_count(); i += shard.count) order.push_back(i);
@@ -172,14 +183,8 @@ RunSummary run_threads(const Spec& spec, const RunOptions& options) {
   if (options.jobs < 1) throw InvalidParameter(fmt::format("--jobs must be >= 1, got {}", options.jobs));
   WriterLock lock(options.db);
   Store store = Store::open_for(options.db, meta_for(spec, options.shard.text()), options.journal);
-  const auto done = store.finished();
-  std::vector<std::size_t> todo;
-  const auto order = deal_order(spec, options.shard);
-  for (auto i : order)
-    if (!done.count(i)) todo.push_back(i);
   RunSummary sum;
-  sum.total = order.size();
-  sum.skipped = order.size() - todo.size();
+  const std::vector<std::size_t> todo = cases_to_run(spec, options.shard, store.finished(), sum);
 
   std::mutex mutex;
   std::condition_variable ready;

@@ -16,6 +16,7 @@
 #include <cstddef>
 #include <filesystem>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -57,6 +58,10 @@ CaseRow run_case(const Spec& spec, const Case& c, int rank);
 
 // The case indices of a shard, in the order they are dealt (longest first where predictable).
 std::vector<std::size_t> deal_order(const Spec& spec, const Shard& shard);
+
+// The cases of the shard not yet in `done`, in deal order; fills summary.total and .skipped.
+std::vector<std::size_t> cases_to_run(const Spec& spec, const Shard& shard, const std::set<std::size_t>& done,
+                                      RunSummary& summary);
 
 // Runs the cases of the shard not yet in the database on `jobs` threads; the calling thread is
 // the only writer. Takes the writer lock. Throws InvalidParameter when the database belongs to
