@@ -345,7 +345,7 @@ TEST(Sweep, FailedCasesAreStoredAndCounted) {
 TEST(Sweep, MpirunStoppedBySigtermThenResumedGivesTheSameTable) {
   if (std::getenv("FRICTIONLAB_SANITIZED")) GTEST_SKIP() << "OpenMPI is not run under the sanitizers";
   const fs::path dir = scratch("mpikill");
-  const fs::path spec = write_spec(dir, "s.yaml", 32.0);  // a few seconds of work: the kill lands mid-run even on a loaded machine
+  const fs::path spec = write_spec(dir, "s.yaml", 128.0);  // several seconds of work: the kill lands mid-run on an idle or a loaded machine
   Result r = cli({"sweep", spec.string(), "--db", (dir / "ref.sqlite").string(), "--jobs", "2"}, dir / "ref");
   ASSERT_EQ(r.status, 0) << r.err;
   const std::string ref = table(dir / "ref.sqlite", dir);
