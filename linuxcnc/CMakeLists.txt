@@ -7,6 +7,13 @@ if(NOT FRICTIONLAB_LINUXCNC_INCLUDE_DIR)
   message(STATUS "frictionlab: LinuxCNC headers (linuxcnc-uspace-dev) not found: flcomp/flplant not built")
   return()
 endif()
+# rtapi_app is not instrumented, so a sanitizer build's module cannot load and nothing built here
+# would be tested: the modules, the offline loop and their halrun tests belong to the release
+# build; under the sanitizers tests/test_linuxcnc_core.cpp covers the same period logic.
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+  message(STATUS "frictionlab: sanitizer build: flcomp/flplant and their halrun tests are left to the release build")
+  return()
+endif()
 message(STATUS "frictionlab: LinuxCNC HAL components built against ${FRICTIONLAB_LINUXCNC_INCLUDE_DIR}")
 set(FRICTIONLAB_LINUXCNC_MODULE_DIR /usr/lib/linuxcnc/modules CACHE PATH "where rtapi_app loads modules from")
 
@@ -28,29 +35,23 @@ endfunction()
 frictionlab_hal_module(flcomp src/flcomp.cpp)
 frictionlab_hal_module(flplant src/flplant.cpp)
 
-# Headless halrun tests (linuxcnc/tests/hal_loop.py). rtapi_app is not instrumented, so a
-# sanitizer build's module cannot load: there the same period logic is covered by
-# test_linuxcnc_offline (tests/), and the HAL tests run in the release build.
+# Headless halrun tests (linuxcnc/tests/hal_loop.py).
 if(FRICTIONLAB_BUILD_TESTS)
-  if(CMAKE_CXX_FLAGS MATCHES "-fsanitize")
-    message(STATUS "frictionlab: sanitizer build: halrun tests of flcomp/flplant not registered")
-  else()
-    foreach(case static observer kalman enable invalid loadrt identical)
-      add_test(NAME linuxcnc_hal_${case}
-               COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/hal_loop.py ${CMAKE_CURRENT_BINARY_DIR}
-                       ${CMAKE_CURRENT_BINARY_DIR}/hal_runs ${case})
-      # one test at a time: they share the module links in /usr/lib/linuxcnc/modules
-      set_tests_properties(linuxcnc_hal_${case} PROPERTIES SKIP_RETURN_CODE 77 RESOURCE_LOCK linuxcnc_modules
-                           TIMEOUT 300 LABELS linuxcnc)
-    endforeach()
-  endif()
+  foreach(case static observer kalman enable invalid loadrt identical)
+    add_test(NAME linuxcnc_hal_${case}
+             COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/hal_loop.py ${CMAKE_CURRENT_BINARY_DIR}
+                     ${CMAKE_CURRENT_BINARY_DIR}/hal_runs ${case})
+    # one test at a time: they share the module links in /usr/lib/linuxcnc/modules
+    set_tests_properties(linuxcnc_hal_${case} PROPERTIES SKIP_RETURN_CODE 77 RESOURCE_LOCK linuxcnc_modules
+                         TIMEOUT 300 LABELS linuxcnc)
+  endforeach()
 endif()
 
 # The same loop without HAL (hal_loop.py `offline` compares the two).
 add_executable(flcomp_offline tests/offline_loop.cpp)
 target_include_directories(flcomp_offline PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(flcomp_offline PRIVATE frictionlab::rt frictionlab_warnings)
-if(FRICTIONLAB_BUILD_TESTS AND NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+if(FRICTIONLAB_BUILD_TESTS)
   add_test(NAME linuxcnc_hal_offline
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/hal_loop.py ${CMAKE_CURRENT_BINARY_DIR}
                    ${CMAKE_CURRENT_BINARY_DIR}/hal_runs offline)
@@ -71,7 +72,7 @@ if(FRICTIONLAB_BUILD_BENCHMARKS)
 endif()
 
 # Identification on the simulated machine: sweep -> `frictionlab identify --hal` -> flcomp.
-if(FRICTIONLAB_BUILD_TESTS AND FRICTIONLAB_BUILD_APPS AND NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+if(FRICTIONLAB_BUILD_TESTS AND FRICTIONLAB_BUILD_APPS)
   add_test(NAME linuxcnc_hal_identify
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/hal_loop.py ${CMAKE_CURRENT_BINARY_DIR}
                    ${CMAKE_CURRENT_BINARY_DIR}/hal_runs identify)

@@ -8,8 +8,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <random>
-
-#include <Eigen/Eigenvalues>
+#include <string>
 
 #include "frictionlab/control/dahl_compensator.hpp"
 #include "frictionlab/estimate/adaptive_dahl.hpp"
@@ -20,6 +19,7 @@
 #include "frictionlab/plant/inertia.hpp"
 #include "frictionlab/sim/integrator.hpp"
 #include "support/alloc_guard.hpp"
+#include "support/matrix_checks.hpp"
 
 using namespace frictionlab;
 using namespace frictionlab::estimate;
@@ -56,11 +56,8 @@ plant::InertiaParams rig_with_coulomb(double tc) {
 
 template <class Matrix>
 void expect_symmetric_psd(const Matrix& p, const char* what, int step) {
-  ASSERT_TRUE(p.allFinite()) << what << " step " << step;
-  ASSERT_EQ((p - p.transpose()).cwiseAbs().maxCoeff(), 0.0) << what << " step " << step;
-  const Eigen::SelfAdjointEigenSolver<Matrix> es(p, Eigen::EigenvaluesOnly);
-  ASSERT_GE(es.eigenvalues().minCoeff(), -1e-9 * std::max(1e-300, es.eigenvalues().cwiseAbs().maxCoeff()))
-      << what << " step " << step << "\n" << p;
+  const std::string failure = test::symmetric_psd_failure(p);
+  ASSERT_TRUE(failure.empty()) << what << " step " << step << ": " << failure << "\n" << p;
 }
 
 }  // namespace

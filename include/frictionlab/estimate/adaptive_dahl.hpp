@@ -66,8 +66,7 @@ class AdaptiveDahl {
     bool started;
   };
 
-  AdaptiveDahl(const Body& body, const AdaptiveDahlParams& p)
-      : body_(body), p_(checked(p)), filter_(model(body, p), p.filter, ModeOf{}) {}
+  AdaptiveDahl(const Body& body, const AdaptiveDahlParams& p);
 
   // Mode index of sgn(ω): 0 ↔ −1, 1 ↔ 0, 2 ↔ +1.
   static SwitchedLinearModel<kStates, 3> model(const Body& body, const AdaptiveDahlParams& p) noexcept {
@@ -88,16 +87,7 @@ class AdaptiveDahl {
     return m;
   }
 
-  Status step(const Sample& s, double period, double& friction_estimate) noexcept {
-    const Status st = filter_.start_or_step(
-        s.applied_torque, s.angle, period, [&](Vector<kStates>& x0, Matrix<kStates, kStates>& p0) {
-          initial_estimate<Body, kStates>(body_, s.angle, p_.filter.measurement_variance, p_.initial_velocity_variance,
-                                          p_.initial_friction_variance, x0, p0);
-          x0(kCoulomb) = p_.initial_coulomb;
-        });
-    friction_estimate = filter_.x()(kFriction);
-    return st;
-  }
+  Status step(const Sample& s, double period, double& friction_estimate) noexcept;
   void signal_values(double* out) const noexcept {
     out[0] = filter_.x()(kCoulomb);
     out[1] = filter_.x()(Body::kVelocity);
@@ -108,13 +98,7 @@ class AdaptiveDahl {
   // The next step starts the filter again from its first measurement.
   void reset() noexcept { filter_.restart(); }
   // Run-time retuning as FrictionKf::retune: checked, no allocation, the estimate kept.
-  Status retune(const Body& body, const AdaptiveDahlParams& p) noexcept {
-    if (!within_ranges(p) || !physical(body)) return Status::kInvalidInput;
-    body_ = body;
-    p_ = p;
-    filter_.retune(model(body, p), p.filter);
-    return Status::kOk;
-  }
+  Status retune(const Body& body, const AdaptiveDahlParams& p) noexcept;
 
  private:
   struct ModeOf {
@@ -131,6 +115,35 @@ class AdaptiveDahl {
   AdaptiveDahlParams p_;
   SwitchedLinearFilter<kStates, 3, ModeOf> filter_;
 };
+
+// Out of the class, instantiated once in src/estimate/adaptive_dahl.cpp (as FrictionKf).
+template <class Body>
+AdaptiveDahl<Body>::AdaptiveDahl(const Body& body, const AdaptiveDahlParams& p)
+    : body_(body), p_(checked(p)), filter_(model(body, p), p.filter, ModeOf{}) {}
+
+template <class Body>
+Status AdaptiveDahl<Body>::step(const Sample& s, double period, double& friction_estimate) noexcept {
+  const Status st = filter_.start_or_step(
+      s.applied_torque, s.angle, period, [&](Vector<kStates>& x0, Matrix<kStates, kStates>& p0) {
+        initial_estimate<Body, kStates>(body_, s.angle, p_.filter.measurement_variance, p_.initial_velocity_variance,
+                                        p_.initial_friction_variance, x0, p0);
+        x0(kCoulomb) = p_.initial_coulomb;
+      });
+  friction_estimate = filter_.x()(kFriction);
+  return st;
+}
+
+template <class Body>
+Status AdaptiveDahl<Body>::retune(const Body& body, const AdaptiveDahlParams& p) noexcept {
+  if (!within_ranges(p) || !physical(body)) return Status::kInvalidInput;
+  body_ = body;
+  p_ = p;
+  filter_.retune(model(body, p), p.filter);
+  return Status::kOk;
+}
+
+extern template class AdaptiveDahl<RigidBody>;
+extern template class AdaptiveDahl<TwoBody>;
 
 static_assert(FrictionEstimator<AdaptiveDahl<RigidBody>>);
 static_assert(FrictionEstimator<AdaptiveDahl<TwoBody>>);

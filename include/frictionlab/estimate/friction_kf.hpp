@@ -86,19 +86,10 @@ class FrictionKf {
     bool started;
   };
 
-  FrictionKf(const Body& body, const FrictionKfParams& p)
-      : body_(body), p_(checked(p)), filter_(friction_kf_model<Body, Order>(body, p), p.filter, ModeOf{}) {}
+  FrictionKf(const Body& body, const FrictionKfParams& p);
 
   // Friction estimate T̂_f after the measurement of this period.
-  Status step(const Sample& s, double period, double& friction_estimate) noexcept {
-    const Status st = filter_.start_or_step(
-        s.applied_torque, s.angle, period, [&](Vector<kStates>& x0, Matrix<kStates, kStates>& p0) {
-          initial_estimate<Body, kStates>(body_, s.angle, p_.filter.measurement_variance, p_.initial_velocity_variance,
-                                          p_.initial_friction_variance, x0, p0);
-        });
-    friction_estimate = filter_.x()(kFriction);
-    return st;
-  }
+  Status step(const Sample& s, double period, double& friction_estimate) noexcept;
   void signal_values(double* out) const noexcept {
     out[0] = filter_.x()(Body::kVelocity);
     out[1] = std::sqrt(std::max(0.0, filter_.p()(kFriction, kFriction)));
@@ -110,13 +101,7 @@ class FrictionKf {
   void reset() noexcept { filter_.restart(); }
   // Run-time retuning (qc, R, the body's inertia): checked with within_ranges, no allocation;
   // the estimate and its covariance are kept. kInvalidInput leaves the filter as it was.
-  Status retune(const Body& body, const FrictionKfParams& p) noexcept {
-    if (!within_ranges(p) || !physical(body) || p.order != Order) return Status::kInvalidInput;
-    body_ = body;
-    p_ = p;
-    filter_.retune(friction_kf_model<Body, Order>(body, p), p.filter);
-    return Status::kOk;
-  }
+  Status retune(const Body& body, const FrictionKfParams& p) noexcept;
 
  private:
   struct ModeOf {
@@ -131,6 +116,41 @@ class FrictionKf {
   FrictionKfParams p_;
   SwitchedLinearFilter<kStates, 1, ModeOf> filter_;
 };
+
+// The members that build and run the filter are defined out of the class so that the six
+// instantiations below, made once in src/estimate/friction_kf.cpp, are not compiled again by
+// every file that uses them (the Eigen code of one filter costs seconds per file). Other bodies
+// instantiate implicitly from these definitions.
+template <class Body, int Order>
+FrictionKf<Body, Order>::FrictionKf(const Body& body, const FrictionKfParams& p)
+    : body_(body), p_(checked(p)), filter_(friction_kf_model<Body, Order>(body, p), p.filter, ModeOf{}) {}
+
+template <class Body, int Order>
+Status FrictionKf<Body, Order>::step(const Sample& s, double period, double& friction_estimate) noexcept {
+  const Status st = filter_.start_or_step(
+      s.applied_torque, s.angle, period, [&](Vector<kStates>& x0, Matrix<kStates, kStates>& p0) {
+        initial_estimate<Body, kStates>(body_, s.angle, p_.filter.measurement_variance, p_.initial_velocity_variance,
+                                        p_.initial_friction_variance, x0, p0);
+      });
+  friction_estimate = filter_.x()(kFriction);
+  return st;
+}
+
+template <class Body, int Order>
+Status FrictionKf<Body, Order>::retune(const Body& body, const FrictionKfParams& p) noexcept {
+  if (!within_ranges(p) || !physical(body) || p.order != Order) return Status::kInvalidInput;
+  body_ = body;
+  p_ = p;
+  filter_.retune(friction_kf_model<Body, Order>(body, p), p.filter);
+  return Status::kOk;
+}
+
+extern template class FrictionKf<RigidBody, 1>;
+extern template class FrictionKf<RigidBody, 2>;
+extern template class FrictionKf<RigidBody, 3>;
+extern template class FrictionKf<TwoBody, 1>;
+extern template class FrictionKf<TwoBody, 2>;
+extern template class FrictionKf<TwoBody, 3>;
 
 static_assert(FrictionEstimator<FrictionKf<RigidBody, 1>>);
 static_assert(FrictionEstimator<FrictionKf<TwoBody, 3>>);
