@@ -118,7 +118,7 @@ class FrictionKf {
 };
 
 // The members that build and run the filter are defined out of the class so that the six
-// instantiations below, made once in src/estimate/friction_kf.cpp, are not compiled again by
+// instantiations below, made once in src/estimate/friction_kf_*.cpp, are not compiled again by
 // every file that uses them (the Eigen code of one filter costs seconds per file). Other bodies
 // instantiate implicitly from these definitions.
 template <class Body, int Order>
