@@ -35,7 +35,7 @@ if(FRICTIONLAB_BUILD_TESTS)
   if(CMAKE_CXX_FLAGS MATCHES "-fsanitize")
     message(STATUS "frictionlab: sanitizer build: halrun tests of flcomp/flplant not registered")
   else()
-    foreach(case static observer kalman enable invalid loadrt identical)
+    foreach(case static observer kalman enable feedforward invalid loadrt identical)
       add_test(NAME linuxcnc_hal_${case}
                COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/hal_loop.py ${CMAKE_CURRENT_BINARY_DIR}
                        ${CMAKE_CURRENT_BINARY_DIR}/hal_runs ${case})

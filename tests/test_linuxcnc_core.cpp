@@ -132,14 +132,20 @@ TEST(FlComp, DisabledGivesZeroAndRisingEdgeRestarts) {
   EXPECT_LT(std::fabs(first.estimate), 0.2 * settled);  // restarted from d = 0, not the held value
 }
 
-TEST(FlComp, MaxOutputLimitsAndForcePerUnitScales) {
-  FlComp comp(1);
+// Mode 1, Coulomb 10 N (no Stribeck peak), sliding at 5 u/s, 2 N per drive unit: output 5.
+CompInputs static_ten_newtons() {
   CompInputs in;
   in.enable = true;
   in.mode = 1;
   in.coulomb = in.stiction = 10.0;
   in.command_deriv = 5.0;
-  in.force_per_unit = 2.0;  // 2 N per drive unit
+  in.force_per_unit = 2.0;
+  return in;
+}
+
+TEST(FlComp, MaxOutputLimitsAndForcePerUnitScales) {
+  FlComp comp(1);
+  CompInputs in = static_ten_newtons();
   auto out = comp.update(in, kT);
   EXPECT_EQ(out.status, Status::kOk);
   EXPECT_DOUBLE_EQ(out.estimate, 10.0);
@@ -154,6 +160,41 @@ TEST(FlComp, MaxOutputLimitsAndForcePerUnitScales) {
   in.maxoutput = 0.0;
   out = comp.update(in, kT);
   EXPECT_DOUBLE_EQ(out.estimate, -4.0);
+}
+
+TEST(FlComp, MassFeedforwardAddsMassTimesCommandDdOnlyWhenOn) {
+  FlComp comp(1);
+  CompInputs in = static_ten_newtons();
+  in.command_dd = 300.0;  // u/s^2
+  in.mass = 0.5;          // F s^2/u
+  auto out = comp.update(in, kT);  // off by default: command-dd is not used
+  EXPECT_EQ(out.status, Status::kOk);
+  EXPECT_DOUBLE_EQ(out.output, 5.0);
+  in.mass_feedforward = true;
+  out = comp.update(in, kT);
+  EXPECT_EQ(out.status, Status::kOk);
+  EXPECT_DOUBLE_EQ(out.estimate, 10.0);                // the estimate stays the friction alone
+  EXPECT_DOUBLE_EQ(out.output, (10.0 + 150.0) / 2.0);  // (friction + m r'') / force-per-unit
+  in.maxoutput = 50.0;  // the limit applies to the sum
+  out = comp.update(in, kT);
+  EXPECT_EQ(out.status, Status::kLimited);
+  EXPECT_DOUBLE_EQ(out.output, 50.0);
+  in.maxoutput = 0.0;
+  in.mass = 0.0;  // refused only while the term is on
+  out = comp.update(in, kT);
+  EXPECT_EQ(out.status, Status::kInvalidInput);
+  EXPECT_EQ(out.output, 0.0);
+  in.mass_feedforward = false;
+  EXPECT_EQ(comp.update(in, kT).status, Status::kOk);
+  in.command_dd = std::numeric_limits<double>::quiet_NaN();  // a non-finite signal, used or not
+  out = comp.update(in, kT);
+  EXPECT_EQ(out.status, Status::kInvalidInput);
+  EXPECT_EQ(out.output, 0.0);
+  in.command_dd = 300.0;
+  in.mode = 0;  // mode 0 stays off
+  in.mass = 0.5;
+  in.mass_feedforward = true;
+  EXPECT_EQ(comp.update(in, kT).output, 0.0);
 }
 
 TEST(FlComp, BadKalmanOrderIsRefusedWithTheNumber) {

@@ -32,9 +32,9 @@ namespace {
 using frictionlab::hal::make_pin;
 
 struct Pins {
-  hal_bit_t *enable, *velocity_source, *directional;
+  hal_bit_t *enable, *velocity_source, *directional, *mass_feedforward;
   hal_s32_t *mode, *status;
-  hal_float_t *command, *command_deriv, *feedback, *feedback_deriv, *drive_command;
+  hal_float_t *command, *command_deriv, *command_dd, *feedback, *feedback_deriv, *drive_command;
   hal_float_t *coulomb, *stiction, *viscous, *stribeck_velocity, *stribeck_exponent;
   hal_float_t *coulomb_neg, *stiction_neg, *viscous_neg, *stribeck_velocity_neg, *stribeck_exponent_neg;
   hal_float_t *mass, *damping, *observer_kv, *observer_ked, *kf_qc, *kf_r, *adm_tau, *adm_qc_friction,
@@ -58,10 +58,12 @@ void update(void* arg, long period_ns) {
   in.mode = *p.mode;
   in.command = *p.command;
   in.command_deriv = *p.command_deriv;
+  in.command_dd = *p.command_dd;
   in.feedback = *p.feedback;
   in.feedback_deriv = *p.feedback_deriv;
   in.drive_command = *p.drive_command;
   in.velocity_measured = *p.velocity_source;
+  in.mass_feedforward = *p.mass_feedforward;
   in.coulomb = *p.coulomb;
   in.stiction = *p.stiction;
   in.viscous = *p.viscous;
@@ -96,6 +98,7 @@ bool make_pins(Pins& p, const std::string& n) {
   return make_pin(comp_id, HAL_IN, &p.enable, n, "enable", false) && make_pin(comp_id, HAL_IN, &p.mode, n, "mode", 0) &&
          make_pin(comp_id, HAL_IN, &p.command, n, "command", 0.0) &&
          make_pin(comp_id, HAL_IN, &p.command_deriv, n, "command-deriv", 0.0) &&
+         make_pin(comp_id, HAL_IN, &p.command_dd, n, "command-dd", 0.0) &&
          make_pin(comp_id, HAL_IN, &p.feedback, n, "feedback", 0.0) &&
          make_pin(comp_id, HAL_IN, &p.feedback_deriv, n, "feedback-deriv", 0.0) &&
          make_pin(comp_id, HAL_IN, &p.drive_command, n, "drive-command", 0.0) &&
@@ -112,6 +115,7 @@ bool make_pins(Pins& p, const std::string& n) {
          make_pin(comp_id, HAL_IN, &p.stribeck_exponent_neg, n, "stribeck-exponent-neg", d.stribeck_exponent_neg) &&
          make_pin(comp_id, HAL_IN, &p.directional, n, "directional", d.directional) &&
          make_pin(comp_id, HAL_IN, &p.mass, n, "mass", d.mass) &&
+         make_pin(comp_id, HAL_IN, &p.mass_feedforward, n, "mass-feedforward", d.mass_feedforward) &&
          make_pin(comp_id, HAL_IN, &p.damping, n, "damping", d.damping) &&
          make_pin(comp_id, HAL_IN, &p.observer_kv, n, "observer-kv", d.observer_kv) &&
          make_pin(comp_id, HAL_IN, &p.observer_ked, n, "observer-ked", d.observer_ked) &&

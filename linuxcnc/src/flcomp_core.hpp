@@ -17,15 +17,23 @@
 //           Gauss-Markov order fixed at load time (kf_order), measurement = feedback
 //   mode 4  adaptive Dahl EKBF (estimate/adaptive_dahl.hpp), same body and measurement
 //
-// output = clamp(estimate / force-per-unit, ±maxoutput) (maxoutput 0: no limit). estimate is
-// the friction force [F] (modes 1-4), estimate-std its standard deviation (mode 3; 0 otherwise).
+// output = clamp((estimate + m_ff · command-dd) / force-per-unit, ±maxoutput) (maxoutput 0: no
+// limit), with m_ff = mass [F s²/u] when mass-feedforward is true and 0 otherwise (the default).
+// estimate is the friction force [F] (modes 1-4), estimate-std its standard deviation (mode 3;
+// 0 otherwise). command-dd [u/s²] is the reference acceleration (joint.N.acc-cmd); the mass
+// feedforward m·command-dd is the force the reference's acceleration takes, from the same `mass`
+// pin the estimators' body model uses, so one identified mass serves both. It does the job of
+// pid's FF2 (FF2 = mass / force-per-unit): use one of the two, never both. It applies in modes
+// 1-4 (mode 0 gives output 0); with mass-feedforward true, a mass that is not finite and > 0
+// gives output 0 and status < 0.
 // While enable is false the output is 0 and nothing is stepped; a rising edge of enable, and a
 // change of mode, restart the selected estimator. A non-finite signal, a mode outside 0..4 or a
 // parameter outside its documented range gives output 0 and status < 0 (Status::kInvalidInput).
 // With an out-of-range estimator parameter the estimator keeps running on its last valid tuning
 // (estimate still reported), so it resumes without a transient when the pin is corrected; with a
 // non-finite signal (command, feedback, their derivatives, drive-command), a force-per-unit that
-// is not > 0 or a maxoutput that is not >= 0 it is not stepped.
+// is not > 0, a maxoutput that is not >= 0 or (mass-feedforward on) a mass that is not > 0 it is
+// not stepped.
 // A parameter change is applied by the estimator's retune() (checked, no allocation, estimate kept).
 #include <array>
 #include <cmath>
@@ -46,8 +54,10 @@ namespace frictionlab::hal {
 struct CompInputs {
   bool enable = false;
   int mode = 0;
-  double command = 0.0, command_deriv = 0.0, feedback = 0.0, feedback_deriv = 0.0, drive_command = 0.0;
+  double command = 0.0, command_deriv = 0.0, command_dd = 0.0, feedback = 0.0, feedback_deriv = 0.0,
+         drive_command = 0.0;
   bool velocity_measured = false;  // velocity-source pin
+  bool mass_feedforward = false;   // mass-feedforward pin: add mass · command-dd to the output
   // Eq. 4, positive and (directional) negative direction
   double coulomb = 0.0, stiction = 0.0, viscous = 0.0, stribeck_velocity = 1.0, stribeck_exponent = 2.0;
   double coulomb_neg = 0.0, stiction_neg = 0.0, viscous_neg = 0.0, stribeck_velocity_neg = 1.0,
@@ -97,7 +107,8 @@ class FlComp {
     was_enabled_ = in.enable;
     last_mode_ = in.mode;
     const bool scales_valid = std::isfinite(in.force_per_unit) && in.force_per_unit > 0.0 &&
-                              std::isfinite(in.maxoutput) && in.maxoutput >= 0.0;
+                              std::isfinite(in.maxoutput) && in.maxoutput >= 0.0 &&
+                              (!in.mass_feedforward || (std::isfinite(in.mass) && in.mass > 0.0));
     if (!signals_finite(in) || !(period > 0.0) || in.mode < 0 || in.mode > 4 || !scales_valid) {
       out.status = Status::kInvalidInput;
       return out;
@@ -155,7 +166,8 @@ class FlComp {
       out.status = Status::kInvalidInput;
       return out;
     }
-    double u = f / in.force_per_unit;
+    const double inertial = in.mass_feedforward ? in.mass * in.command_dd : 0.0;
+    double u = (f + inertial) / in.force_per_unit;
     if (in.maxoutput > 0.0 && std::fabs(u) > in.maxoutput) {
       u = std::copysign(in.maxoutput, u);
       st = worst(st, Status::kLimited);
@@ -172,7 +184,8 @@ class FlComp {
 
   // The signals; parameter pins are checked by within_ranges in the mode that uses them.
   static bool signals_finite(const CompInputs& in) noexcept {
-    return std::isfinite(in.command) && std::isfinite(in.command_deriv) && std::isfinite(in.feedback) &&
+    return std::isfinite(in.command) && std::isfinite(in.command_deriv) && std::isfinite(in.command_dd) &&
+           std::isfinite(in.feedback) &&
            std::isfinite(in.feedback_deriv) && std::isfinite(in.drive_command);
   }
   static control::StaticCompensatorParams static_params(const CompInputs& in) noexcept {

@@ -10,7 +10,7 @@ the run, so every sample from t = 0 is kept). Components see the nominal period,
 are deterministic and the checks are on them, never on wall-clock time.
 
 Usage: hal_loop.py MODULE_DIR WORK_DIR CASE     (CASE: static, observer, kalman, enable,
-invalid, loadrt, identical, offline, identify; identify runs $FRICTIONLAB_CLI). Exit 0 pass, 1 fail, 77 skipped (LinuxCNC not installed).
+feedforward, invalid, loadrt, identical, offline, identify; identify runs $FRICTIONLAB_CLI). Exit 0 pass, 1 fail, 77 skipped (LinuxCNC not installed).
 """
 import math
 import os
@@ -36,11 +36,11 @@ COLUMNS = ["command", "feedback", "output", "estimate", "friction", "status", "e
 CFG = "fffffsb"
 
 
-def hal_text(mode, extra="", loadrt_flcomp="loadrt flcomp count=1 kf_order=2"):
+def hal_text(mode, extra="", loadrt_flcomp="loadrt flcomp count=1 kf_order=2", ff2=MASS):
     return f"""
 loadrt threads name1=servo period1={int(PERIOD * 1e9)}
 loadrt siggen num_chan=2
-loadrt scale count=1
+loadrt scale count=2
 loadrt pid num_chan=1
 loadrt comp count=1
 loadrt mux2 count=1
@@ -50,6 +50,7 @@ loadrt sampler depth={SAMPLES + 1000} cfg={CFG}
 addf siggen.0.update servo
 addf siggen.1.update servo
 addf scale.0 servo
+addf scale.1 servo
 addf comp.0 servo
 addf mux2.0 servo
 addf flplant.0.update servo
@@ -63,6 +64,9 @@ setp scale.0.gain {OMEGA}
 net cmd siggen.0.sine => pid.0.command flcomp.0.command sampler.0.pin.0
 net cmd-cos siggen.0.cosine => scale.0.in
 net cmd-vel scale.0.out => pid.0.command-deriv flcomp.0.command-deriv
+setp scale.1.gain {-OMEGA * OMEGA}
+net cmd scale.1.in
+net cmd-acc scale.1.out => flcomp.0.command-dd
 
 setp flplant.0.mass {MASS}
 setp flplant.0.coulomb {FC}
@@ -78,7 +82,7 @@ net friction flplant.0.friction => sampler.0.pin.4
 setp pid.0.Pgain {PGAIN}
 setp pid.0.Dgain {DGAIN}
 setp pid.0.Igain 0
-setp pid.0.FF2 {MASS}
+setp pid.0.FF2 {ff2}
 setp pid.0.enable 1
 net drive pid.0.output => flplant.0.force flcomp.0.drive-command
 net comp-out flcomp.0.output => pid.0.bias sampler.0.pin.2
@@ -136,8 +140,8 @@ def run_hal(work, name, text):
     return rc, stdout, stderr, samples
 
 
-def loop(work, name, mode, extra=""):
-    rc, out, err, s = run_hal(work, name, hal_text(mode, extra))
+def loop(work, name, mode, extra="", ff2=MASS):
+    rc, out, err, s = run_hal(work, name, hal_text(mode, extra, ff2=ff2))
     if rc != 0 or s is None or len(s["command"]) != SAMPLES:
         raise SystemExit(f"{name}: halrun exit {rc}, {0 if s is None else len(s['command'])} samples\n{err}")
     for line in out.splitlines():
@@ -237,6 +241,36 @@ def case_invalid(work):
     s2 = loop(work, "invalid_fpu", 1, "setp flcomp.0.force-per-unit 0\n")
     ok &= check(all(st == -1 for st in s2["status"]) and all(o == 0.0 for o in s2["output"]),
                 "force-per-unit 0: status -1 and output 0 throughout")
+    return ok
+
+
+def case_feedforward(work):
+    """command-dd (the reference acceleration, here -omega^2 times siggen's sine through scale.1)
+    with mass-feedforward on and pid's FF2 at 0 does FF2's job: output = estimate + mass *
+    command-dd exactly (to the sampler's 6 decimals), and the loop tracks as well as with
+    FF2 = mass (pid differentiates command-deriv; flcomp takes the exact acceleration)."""
+    ff2 = loop(work, "ff_pid_ff2", 1)
+    mine = loop(work, "ff_flcomp", 1, "setp flcomp.0.mass-feedforward 1\n", ff2=0.0)
+    none = loop(work, "ff_none", 1, ff2=0.0)
+    inertial = [MASS * -OMEGA * OMEGA * c for c in mine["command"]]
+    d = max(abs(o - e - i) for o, e, i in zip(mine["output"], mine["estimate"], inertial))
+    ok = check(all(x == 0 for x in mine["status"]), "mass-feedforward: status 0 throughout")
+    ok &= check(d < 1e-5, f"output - estimate = mass * command-dd within {d:.1e} N (bound 1e-5 N, sampler rounding)")
+    # the trajectories: what FF2 changes (none vs FF2) and what remains between the two
+    # feedforwards, after t = 0.2 s: at t = 0 command-deriv steps from 0 to omega A, and pid's
+    # difference of it gives FF2 a one-period kick (56 N) that flcomp's exact command-dd has not;
+    # its transient is gone by 0.12 s (measured)
+    start = 200
+    err = {k: [c - f for c, f in zip(x["command"][start:], x["feedback"][start:])]
+           for k, x in (("ff2", ff2), ("mine", mine), ("none", none))}
+    effect = rms([a - b for a, b in zip(err["none"], err["ff2"])])
+    residual = rms([a - b for a, b in zip(err["mine"], err["ff2"])])
+    ok &= check(effect > 1e-3 and residual < 0.02 * effect,
+                f"t > 0.2 s: rms(e without feedforward - e with FF2) = {effect * 1e3:.2f} um (> 1 um); rms(e "
+                f"with mass-feedforward - e with FF2) = {residual * 1e3:.3f} um (< 2 % of it)")
+    a, b = max_error(ff2), max_error(mine)
+    ok &= check(abs(a - b) <= 0.01 * a, f"max |e| with flcomp's mass feedforward {b * 1e3:.2f} um, with pid FF2 "
+                f"{a * 1e3:.2f} um ({(b - a) / a:+.2%}, tolerance 1 %)")
     return ok
 
 
@@ -410,6 +444,7 @@ def main():
         "observer": lambda w: case_estimator(w, 2, "observer", 0.10),
         "kalman": lambda w: case_estimator(w, 3, "kalman", 0.02),
         "enable": case_enable,
+        "feedforward": case_feedforward,
         "invalid": case_invalid,
         "loadrt": case_loadrt,
         "identical": case_identical,
