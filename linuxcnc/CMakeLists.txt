@@ -46,16 +46,14 @@ if(FRICTIONLAB_BUILD_TESTS)
   endif()
 endif()
 
-# The same loop without HAL (hal_loop.py `offline` compares the two).
-add_executable(flcomp_offline tests/offline_loop.cpp)
-target_include_directories(flcomp_offline PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(flcomp_offline PRIVATE frictionlab::rt frictionlab_warnings)
-if(FRICTIONLAB_BUILD_TESTS AND NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+# The same loop offline: `frictionlab run linuxcnc_loop` (scenario kind hal_loop, studies/linuxcnc)
+# against the HAL run.
+if(FRICTIONLAB_BUILD_TESTS AND FRICTIONLAB_BUILD_APPS AND NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
   add_test(NAME linuxcnc_hal_offline
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/hal_loop.py ${CMAKE_CURRENT_BINARY_DIR}
                    ${CMAKE_CURRENT_BINARY_DIR}/hal_runs offline)
   set_tests_properties(linuxcnc_hal_offline PROPERTIES SKIP_RETURN_CODE 77 RESOURCE_LOCK linuxcnc_modules
-                       TIMEOUT 300 LABELS linuxcnc)
+                       TIMEOUT 300 LABELS linuxcnc ENVIRONMENT "FRICTIONLAB_CLI=$<TARGET_FILE:frictionlab_cli>")
 endif()
 
 # Per-call cost of the period function (docs/performance.md, "LinuxCNC flcomp").

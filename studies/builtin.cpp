@@ -4,6 +4,7 @@
 #include "studies/builtin.hpp"
 
 #include "studies/core/core.hpp"
+#include "studies/linuxcnc/linuxcnc.hpp"
 #include "studies/presliding/presliding.hpp"
 #include "studies/seed000/seed000.hpp"
 #include "studies/seed001/seed001.hpp"
@@ -17,6 +18,7 @@ void register_all() {
     seed001::register_all();  // ekbf_rig, ekbf_sim, ekbf-sim, ekbf-rig
     seed000::register_all();  // feeddrive, feeddrive_ident, feeddrive, feeddrive-ident
     presliding::register_all();  // presliding_ident, presliding-ident (issue 15)
+    linuxcnc::register_all();    // hal_loop (issue 12)
     return true;
   }();
   (void)done;

@@ -127,11 +127,31 @@ TEST(Architecture, StudiesAndAppsUsePublicHeadersOnly) {
         const bool public_header = inc.target.rfind("frictionlab/", 0) == 0;
         const bool study_header = inc.target.rfind("studies/", 0) == 0;
         const bool own_folder = inc.target.find('/') == std::string::npos && fs::exists(file.parent_path() / inc.target);
-        EXPECT_TRUE(public_header || study_header || own_folder) << where << " includes \"" << inc.target << "\"";
+        // the LinuxCNC components' period logic without HAL (rt headers only: checked below)
+        const bool hal_core = std::regex_match(inc.target, std::regex(R"(linuxcnc/src/[a-z]+_core\.hpp)"));
+        EXPECT_TRUE(public_header || study_header || own_folder || hal_core) << where << " includes \"" << inc.target << "\"";
       }
     }
   }
   EXPECT_GT(checked, 20);
+}
+
+// linuxcnc/src/*_core.hpp run in HAL's realtime thread and in the studies' `hal_loop` kind:
+// the standard library, Eigen and frictionlab::rt's public headers only.
+TEST(Architecture, HalCoresUseTheRealTimeLayerOnly) {
+  int checked = 0;
+  for (const auto& file : files_under(kRoot / "linuxcnc/src")) {
+    if (file.filename().string().find("_core.hpp") == std::string::npos) continue;
+    for (const auto& inc : includes_of(file)) {
+      ++checked;
+      const std::string where = file.lexically_relative(kRoot).string() + ":" + std::to_string(inc.line);
+      const std::string area = area_of_include(inc.target);
+      const bool rt = !area.empty() && kLayerOf.count(area) && kLayerOf.at(area) == "rt";
+      EXPECT_TRUE(rt || (inc.angle && (is_standard(inc.target) || inc.target.rfind("Eigen/", 0) == 0)))
+          << where << " includes " << inc.target;
+    }
+  }
+  EXPECT_GT(checked, 10);
 }
 
 TEST(Architecture, UmbrellaHeadersIncludeEveryPublicHeader) {

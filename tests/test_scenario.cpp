@@ -2,10 +2,12 @@
 // Scenario files: every error names file, line, key, the bad value and what is allowed.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 
 #include "frictionlab/core/error.hpp"
 #include "frictionlab/scenario/scenario.hpp"
+#include "studies/linuxcnc/linuxcnc.hpp"
 
 using namespace frictionlab;
 
@@ -93,4 +95,33 @@ TEST(Scenario, DescribeListsEveryFieldWithDefaultUnitAndRange) {
   EXPECT_NE(d.find("loop.integrator.method = exact"), std::string::npos) << d;
   EXPECT_NE(d.find("loop.input_limit = inf"), std::string::npos) << d;
   EXPECT_THROW(scenario::describe_kind("nope"), InvalidParameter);
+}
+
+// The LinuxCNC loop offline (studies/linuxcnc, issue 12): hostile values are refused at load
+// naming the key; a run gives finite statistics in joint units and a trace of every sample.
+TEST(Scenario, HalLoopRefusesBadPinsAndRunsTheThreadsPeriods) {
+  const auto error = [](const std::vector<std::string>& sets) {
+    try {
+      scenario::load("linuxcnc_loop", sets);
+    } catch (const InvalidParameter& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(error({"flcomp.mode=7"}).find("flcomp.mode"), std::string::npos);
+  EXPECT_NE(error({"flcomp.kf_order=4"}).find("flcomp.kf_order"), std::string::npos);
+  EXPECT_NE(error({"axis.mass=-1"}).find("axis.mass"), std::string::npos);
+  EXPECT_NE(error({"pid.pgain=nan"}).find("pid.pgain"), std::string::npos);
+  EXPECT_NE(error({"axis.model=magic"}).find("axis.model"), std::string::npos);
+  EXPECT_NE(error({"axis.static=0", "axis.coulomb=0"}).find("axis"), std::string::npos);
+  EXPECT_NE(error({"thread.estimate_from=10"}).find("thread.estimate_from"), std::string::npos);
+  const auto s = scenario::load("linuxcnc_loop", {"thread.samples=200", "thread.estimate_from=0.1", "flcomp.mode=3"});
+  const auto o = scenario::run(s);
+  ASSERT_TRUE(o.run.ok) << o.run.message;
+  EXPECT_EQ(o.trace.rows(), 200u);
+  EXPECT_EQ(o.run.samples, 200u);
+  namespace m = studies::linuxcnc::metric;
+  for (const auto& metric : m::all) EXPECT_TRUE(std::isfinite(o.metrics.get(metric))) << metric.name;
+  EXPECT_GT(o.metrics.get(m::max_abs_error), o.metrics.get(m::rms_error));
+  EXPECT_GT(o.metrics.get(m::max_abs_output), 5.0);  // the Kalman estimate reaches the Coulomb level (10 N)
 }

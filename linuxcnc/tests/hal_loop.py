@@ -10,8 +10,9 @@ the run, so every sample from t = 0 is kept). Components see the nominal period,
 are deterministic and the checks are on them, never on wall-clock time.
 
 Usage: hal_loop.py MODULE_DIR WORK_DIR CASE     (CASE: static, observer, kalman, enable,
-feedforward, invalid, loadrt, identical, offline, identify; identify runs $FRICTIONLAB_CLI). Exit 0 pass, 1 fail, 77 skipped (LinuxCNC not installed).
+feedforward, invalid, loadrt, identical, offline, identify; offline and identify run $FRICTIONLAB_CLI). Exit 0 pass, 1 fail, 77 skipped (LinuxCNC not installed).
 """
+import json
 import math
 import os
 import shutil
@@ -303,29 +304,61 @@ def read_samples(path):
     return {c: [float(r[i]) for r in rows] for i, c in enumerate(COLUMNS)}
 
 
-def case_offline(work, module_dir):
-    """The same loop without HAL (offline_loop.cpp, same FlComp/FlPlant code, a PD+FF2 controller
-    written from pid(9)'s documented terms, error-previous-target as pid's default): error
-    statistics agree within 0.5 %, estimates within 0.01 N rms (measured: equal to the sampler's
-    6 decimals)."""
+def read_trace(path):
+    """trace.csv of `frictionlab run`: column name (unit stripped) -> values."""
+    lines = [l.rstrip("\n").split(",") for l in open(path) if l.strip()]
+    names = [h.split(" [")[0] for h in lines[0]]
+    return {n: [float(r[i]) for r in lines[1:]] for i, n in enumerate(names)}
+
+
+def case_offline(work, cli):
+    """The same loop run offline by `frictionlab run linuxcnc_loop` (scenario kind hal_loop,
+    studies/linuxcnc: the same FlComp/FlPlant code, a P + D + FF2 controller written from pid(9)'s
+    documented terms with its default error-previous-target): the built-in scenario's parameters
+    are the HAL file's, and its error statistics equal the HAL run's within 0.5 %, its estimates
+    within 0.01 N rms (measured: equal to the sampler's 6 decimals)."""
+    expected = {"axis": {"model": "lugre", "mass": MASS, "coulomb": FC, "static": FS, "stribeck_velocity": VS,
+                         "viscous": VISC, "sigma0": SIGMA0, "sigma1": SIGMA1},
+                "siggen": {"amplitude": AMP, "frequency": FREQ}, "pid": {"pgain": PGAIN, "dgain": DGAIN, "ff2": MASS},
+                "flcomp": {"kf_order": 2, "mass": MASS, "coulomb": FC, "static": FS, "stribeck_velocity": VS,
+                           "viscous": VISC, "observer_kv": KV, "observer_ked": KED, "kf_qc": KFQC, "kf_r": KFR},
+                "thread": {"samples": SAMPLES, "period": PERIOD}}
     ok = True
-    for mode, name in ((0, "off"), (1, "static"), (3, "kalman")):
-        hal = loop(work, "offline_hal_" + name, mode)
-        path = os.path.join(work, "offline_" + name + ".txt")
-        args = [os.path.join(module_dir, "flcomp_offline"), str(mode), path, str(SAMPLES), repr(PERIOD), repr(MASS),
-                repr(FC), repr(FS), repr(VS), repr(VISC), repr(SIGMA0), repr(SIGMA1), repr(AMP), repr(FREQ),
-                repr(PGAIN), repr(DGAIN), repr(KV), repr(KED), repr(KFQC), repr(KFR)]
-        if subprocess.call(args, stdin=subprocess.DEVNULL) != 0:
-            return check(False, f"{name}: flcomp_offline failed")
-        off = read_samples(path)
-        for stat, f in (("max |e|", max_error),
-                        ("rms e", lambda x: rms([c - fb for c, fb in zip(x["command"], x["feedback"])]))):
-            a, b = f(hal), f(off)
-            ok &= check(abs(a - b) <= 0.005 * a, f"mode {mode} {stat}: HAL {a * 1e3:.2f} um, offline {b * 1e3:.2f} um "
-                        f"({(b - a) / a:+.2%}, tolerance 0.5 %)")
+    for name, mode, extra, ff2, sets in (
+            ("off", 0, "", MASS, []), ("static", 1, "", MASS, []), ("kalman", 3, "", MASS, []),
+            ("mass_ff", 1, "setp flcomp.0.mass-feedforward 1\n", 0.0, ["flcomp.mass_feedforward=true", "pid.ff2=0"])):
+        hal = loop(work, "offline_hal_" + name, mode, extra, ff2=ff2)
+        out = os.path.join(work, "offline_" + name)
+        shutil.rmtree(out, ignore_errors=True)
+        args = [cli, "run", "linuxcnc_loop", "--set", f"flcomp.mode={mode}", "--out", out]
+        for x in sets:
+            args += ["--set", x]
+        with open(out + ".log", "w") as log:
+            rc = subprocess.call(args, stdin=subprocess.DEVNULL, stdout=log, stderr=subprocess.STDOUT)
+        if rc != 0:
+            return check(False, f"{name}: frictionlab run exit {rc}: {open(out + '.log').read()}")
+        summary = json.load(open(os.path.join(out, "summary.json")))
+        if name == "off":
+            wrong = [f"{g}.{k} = {summary['parameters'][g][k]} (HAL file: {v})" for g, keys in expected.items()
+                     for k, v in keys.items() if summary["parameters"][g][k] != v]
+            ok &= check(not wrong, "scenarios/linuxcnc_loop.yaml has the HAL file's values" +
+                        ("" if not wrong else ": " + "; ".join(wrong)))
+        metrics = summary["metrics"]
+        trace = read_trace(os.path.join(out, "trace.csv"))
+        for stat, f, key in (("max |e|", max_error, "max_abs_error_u"),
+                             ("rms e", lambda x: rms([c - fb for c, fb in zip(x["command"], x["feedback"])]),
+                              "rms_error_u")):
+            a, b = f(hal), metrics[key]
+            ok &= check(abs(a - b) <= 0.005 * a, f"{name} (mode {mode}) {stat}: HAL {a * 1e3:.2f} um, frictionlab run "
+                        f"{b * 1e3:.2f} um ({(b - a) / a:+.2%}, tolerance 0.5 %)")
         if mode != 0:
-            d = rms([x - y for x, y in zip(hal["estimate"], off["estimate"])])
-            ok &= check(d < 0.01, f"mode {mode}: rms(estimate HAL - offline) = {d:.4f} N (bound 0.01 N)")
+            d = rms([x - y for x, y in zip(hal["estimate"], trace["estimate"])])
+            ok &= check(len(trace["estimate"]) == SAMPLES and d < 0.01,
+                        f"{name}: rms(estimate HAL - frictionlab run) = {d:.1e} N (bound 0.01 N)")
+            start = round(0.5 / PERIOD) - 1  # sample i is at t = (i + 1) T; estimate_from 0.5 s
+            a, b = estimate_error(hal, start)[0], metrics["rms_estimate_error_F"]
+            ok &= check(abs(a - b) <= 0.01 * a + 1e-4, f"{name}: rms(estimate - plant friction), t >= 0.5 s: HAL "
+                        f"{a:.4f} N, frictionlab run {b:.4f} N (tolerance 1 % + 1e-4 N)")
     return ok
 
 
@@ -439,6 +472,7 @@ def main():
                 os.remove(link)
             os.symlink(target, link)  # rtapi_app loads modules from this folder only
     os.makedirs(work, exist_ok=True)
+    cli = os.environ.get("FRICTIONLAB_CLI", os.path.join(module_dir, "..", "apps", "frictionlab", "frictionlab"))
     cases = {
         "static": case_static,
         "observer": lambda w: case_estimator(w, 2, "observer", 0.10),
@@ -448,9 +482,8 @@ def main():
         "invalid": case_invalid,
         "loadrt": case_loadrt,
         "identical": case_identical,
-        "offline": lambda w: case_offline(w, module_dir),
-        "identify": lambda w: case_identify(w, os.environ.get("FRICTIONLAB_CLI", os.path.join(
-            module_dir, "..", "apps", "frictionlab", "frictionlab"))),
+        "offline": lambda w: case_offline(w, cli),
+        "identify": lambda w: case_identify(w, cli),
     }
     return 0 if cases[case](work) else 1
 
