@@ -9,10 +9,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -41,17 +43,23 @@ std::string slurp(const fs::path& p) {
   return ss.str();
 }
 
-// Starts a program from an argument vector (no shell), stdout and stderr to files.
-pid_t spawn(const std::vector<std::string>& argv, const fs::path& out, const fs::path& err) {
+// Starts a program from an argument vector (no shell), stdout and stderr to files; with
+// new_session, in a session of its own (its id is the child's pid), so that the processes it
+// starts can be found after it is gone (session_members).
+pid_t spawn(const std::vector<std::string>& argv, const fs::path& out, const fs::path& err, bool new_session = false) {
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
   posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  if (new_session) posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSID);
   std::vector<char*> args;
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
   pid_t pid = -1;
-  const int rc = posix_spawnp(&pid, args[0], &fa, nullptr, args.data(), environ);
+  const int rc = posix_spawnp(&pid, args[0], &fa, &attr, args.data(), environ);
+  posix_spawnattr_destroy(&attr);
   posix_spawn_file_actions_destroy(&fa);
   EXPECT_EQ(rc, 0) << "cannot start " << argv[0];
   return pid;
@@ -73,6 +81,32 @@ Result run(std::vector<std::string> argv, const fs::path& dir) {
 Result cli(std::vector<std::string> args, const fs::path& dir) {
   args.insert(args.begin(), FRICTIONLAB_CLI);
   return run(args, dir);
+}
+
+// State and session of a process from /proc/<pid>/stat ("pid (comm) state ppid pgrp session
+// ..."); false when it is gone.
+bool proc_stat(pid_t pid, char& state, long& session) {
+  std::ifstream in(fmt::format("/proc/{}/stat", pid));
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto close = text.rfind(')');
+  if (close == std::string::npos) return false;
+  std::istringstream rest(text.substr(close + 1));
+  long ppid = 0, pgrp = 0;
+  return static_cast<bool>(rest >> state >> ppid >> pgrp >> session);
+}
+
+// The live (not zombie) processes of a session.
+std::vector<pid_t> session_members(pid_t session) {
+  std::vector<pid_t> out;
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    const std::string name = e.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    char state = 0;
+    long sid = 0;
+    const pid_t pid = static_cast<pid_t>(std::stol(name));
+    if (proc_stat(pid, state, sid) && sid == session && state != 'Z') out.push_back(pid);
+  }
+  return out;
 }
 
 fs::path scratch(const std::string& name) {
@@ -342,30 +376,71 @@ TEST(Sweep, FailedCasesAreStoredAndCounted) {
 }
 
 #ifdef FRICTIONLAB_MPIEXEC
-TEST(Sweep, MpirunStoppedBySigtermThenResumedGivesTheSameTable) {
+// mpirun stopped by SIGTERM (forwarded: every rank ends cleanly) and killed by SIGKILL (its
+// ranks are left running and writing: rank 0 still holds the lock, so a second writer is
+// refused; then the ranks are killed too, a crash of the whole job), each then resumed by the
+// same command: integrity ok, all 12 cases once, the uninterrupted table.
+TEST(Sweep, MpirunStoppedBySigtermOrKilledThenResumedGivesTheSameTable) {
   if (std::getenv("FRICTIONLAB_SANITIZED")) GTEST_SKIP() << "OpenMPI is not run under the sanitizers";
   const fs::path dir = scratch("mpikill");
-  const fs::path spec = write_spec(dir, "s.yaml", 128.0);  // several seconds of work: the kill lands mid-run on an idle or a loaded machine
+  // 12 cases (one random draw per point) of 128 s each, about 0.5-1.5 s per case: after the
+  // first case is stored, seconds of work are left for the kill to land in, idle or loaded.
+  const fs::path spec = write_spec(dir, "s.yaml", 128.0);
+  std::string text = slurp(spec);
+  text.replace(text.find("samples: 2"), 10, "samples: 1");
+  std::ofstream(spec) << text;
   Result r = cli({"sweep", spec.string(), "--db", (dir / "ref.sqlite").string(), "--jobs", "2"}, dir / "ref");
   ASSERT_EQ(r.status, 0) << r.err;
   const std::string ref = table(dir / "ref.sqlite", dir);
+  ASSERT_EQ(lines(ref), 13u) << ref;
   setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
   setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
   setenv("OMPI_MCA_rmaps_base_oversubscribe", "1", 1);
-  const fs::path db = dir / "mpi.sqlite";
-  const std::vector<std::string> cmd{FRICTIONLAB_MPIEXEC, "-n", "3", FRICTIONLAB_CLI, "sweep", spec.string(), "--db", db.string()};
-  const pid_t pid = spawn(cmd, dir / "o.txt", dir / "e.txt");
-  for (int k = 0; k < 1000 && stored(db, dir) < 1; ++k) std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  kill(pid, SIGTERM);  // mpirun forwards it to every rank
-  EXPECT_NE(wait_status(pid), 0);
-  const std::string before = status_of(db, dir);
-  EXPECT_NE(before.find("integrity  ok"), std::string::npos) << before;
-  EXPECT_EQ(before.find("to do      0\n"), std::string::npos) << "stopped too late to test resume: " << before;
-  EXPECT_NE(slurp(dir / "e.txt").find("stopped by signal 15"), std::string::npos) << slurp(dir / "e.txt");
-  r = run(cmd, dir / "resume");  // would be refused (exit 2) if a rank of the first run still held the lock
-  ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_NE(status_of(db, dir).find("done       24\n"), std::string::npos);
-  EXPECT_EQ(table(db, dir), ref);
+  for (int sig : {SIGTERM, SIGKILL}) {
+    SCOPED_TRACE(sig == SIGTERM ? "SIGTERM" : "SIGKILL");
+    const fs::path db = dir / (std::string(sig == SIGTERM ? "term" : "kill") + ".sqlite");
+    const std::vector<std::string> cmd{FRICTIONLAB_MPIEXEC, "-n", "3", FRICTIONLAB_CLI, "sweep", spec.string(), "--db",
+                                       db.string()};
+    const pid_t pid = spawn(cmd, dir / "o.txt", dir / "e.txt", /*new_session=*/true);
+    for (int k = 0; k < 1000 && stored(db, dir) < 1; ++k) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    kill(pid, sig);  // SIGTERM: mpirun forwards it to every rank
+    const int st = wait_status(pid);
+    if (sig == SIGTERM) {
+      EXPECT_NE(st, 0);
+      // Every rank ends with mpirun. (Rank 0's "stopped by signal 15" goes through mpirun's
+      // output forwarding, which can drop it while mpirun itself stops: not checked.)
+      for (int k = 0; k < 250 && !session_members(pid).empty(); ++k)
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      EXPECT_TRUE(session_members(pid).empty()) << "ranks still running 5 s after mpirun ended on SIGTERM";
+    } else {
+      EXPECT_EQ(st, 128 + SIGKILL);
+      // The ranks outlive mpirun. Freeze them (by pid: the members of mpirun's session), so
+      // that the writer, rank 0, certainly still holds the lock while a second sweep tries.
+      const std::vector<pid_t> orphans = session_members(pid);
+      for (pid_t p : orphans) kill(p, SIGSTOP);
+      EXPECT_EQ(orphans.size(), 3u) << "mpirun's ranks did not outlive it";
+      const std::string holder = slurp(db.string() + ".lock");
+      EXPECT_TRUE(!holder.empty() && std::find(orphans.begin(), orphans.end(), std::stoi(holder)) != orphans.end())
+          << "lock holder '" << holder << "' is not one of the ranks left running";
+      const Result second = cli({"sweep", spec.string(), "--db", db.string(), "--jobs", "1"}, dir / "second");
+      EXPECT_EQ(second.status, 2) << second.err;
+      EXPECT_NE(second.err.find("is being written by another sweep process"), std::string::npos) << second.err;
+      // Then the crash of the whole job: the ranks are killed where they stand.
+      for (pid_t p : orphans) kill(p, SIGKILL);
+      for (int k = 0; k < 1500 && !session_members(pid).empty(); ++k)
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      ASSERT_TRUE(session_members(pid).empty()) << "the killed ranks did not end within 30 s";
+    }
+    const std::string before = status_of(db, dir);
+    EXPECT_NE(before.find("integrity  ok"), std::string::npos) << before;
+    EXPECT_EQ(before.find("to do      0\n"), std::string::npos) << "stopped too late to test resume: " << before;
+    r = run(cmd, dir / "resume");  // refused (exit 2) if a rank of the first run still held the lock
+    ASSERT_EQ(r.status, 0) << r.err;
+    const std::string after = status_of(db, dir);
+    EXPECT_NE(after.find("integrity  ok"), std::string::npos) << after;
+    EXPECT_NE(after.find("done       12\n"), std::string::npos) << after;
+    EXPECT_EQ(table(db, dir), ref);
+  }
   fs::remove_all(dir);
 }
 #endif
