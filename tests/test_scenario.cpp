@@ -125,3 +125,40 @@ TEST(Scenario, HalLoopRefusesBadPinsAndRunsTheThreadsPeriods) {
   EXPECT_GT(o.metrics.get(m::max_abs_error), o.metrics.get(m::rms_error));
   EXPECT_GT(o.metrics.get(m::max_abs_output), 5.0);  // the Kalman estimate reaches the Coulomb level (10 N)
 }
+
+// A text parsed once and loaded with overrides gives what load_text gives: the same parameters
+// and, on bad input, the same message with its line numbers (issue 13: a sweep's cases).
+TEST(Scenario, ParsedTextLoadsAsLoadTextDoes) {
+  const scenario::ParsedText parsed(kBase, "test.yaml");
+  for (const std::vector<std::string>& sets :
+       {std::vector<std::string>{}, {"pid.kp=2500"}, {"loop.duration=0.02", "plant.friction.lugre.coulomb=2"},
+        {"feedforward.friction=true", "loop.sensor.noise_std=1e-6"}}) {
+    const auto a = parsed.load(sets), b = scenario::load_text(kBase, "test.yaml", sets);
+    EXPECT_EQ(a.parameters, b.parameters);
+    EXPECT_EQ(a.kind, b.kind);
+    EXPECT_EQ(a.overrides, b.overrides);
+    EXPECT_EQ(scenario::run(a).metrics.get(metrics::Metric{"rms_error_m", "m", ""}),
+              scenario::run(b).metrics.get(metrics::Metric{"rms_error_m", "m", ""}));
+  }
+  for (const std::vector<std::string>& sets :
+       {std::vector<std::string>{"plant.inertia=-1"}, {"plant.friction.lugre.sigma0=0"}, {"pid.kq=1"}}) {
+    std::string from_parsed;
+    try {
+      parsed.load(sets);
+    } catch (const InvalidParameter& e) {
+      from_parsed = e.what();
+    }
+    EXPECT_FALSE(from_parsed.empty());
+    EXPECT_EQ(from_parsed, error_of(kBase, sets));
+  }
+  const std::string base_line = error_of(kBase, {"loop.duration=0.0001"});  // control_period > duration: the file's line
+  ASSERT_NE(base_line.find("test.yaml:7:"), std::string::npos) << base_line;
+  try {
+    parsed.load({"loop.duration=0.0001"});
+    ADD_FAILURE() << "accepted a control period longer than the run";
+  } catch (const InvalidParameter& e) {
+    EXPECT_EQ(std::string(e.what()), base_line);
+  }
+  EXPECT_THROW(scenario::ParsedText("kind: [", "bad.yaml"), InvalidParameter);
+  EXPECT_THROW(scenario::ParsedText().load(), std::logic_error);
+}

@@ -7,6 +7,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <memory>
+#include <mutex>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -282,19 +284,58 @@ Scenario load_document(YAML::Node doc, Origins origins, const std::vector<std::s
 }  // namespace
 }  // namespace detail
 
-Scenario load_text(const std::string& text, const std::string& source, const std::vector<std::string>& overrides) {
+namespace {
+
+YAML::Node parse_scenario_text(const std::string& text, const std::string& source) {
   if (text.size() > kMaxScenarioBytes)
     throw InvalidParameter(fmt::format("{}: {} bytes is more than a scenario file may hold ({} bytes)", source,
                                        text.size(), kMaxScenarioBytes));
-  detail::Origins origins;
-  origins.source = source;
-  YAML::Node doc;
   try {
-    doc = YAML::Load(text);
+    return YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     throw InvalidParameter(fmt::format("{}:{}:{}: YAML syntax error: {}", source, e.mark.line + 1, e.mark.column + 1, e.msg));
   }
+}
+
+}  // namespace
+
+Scenario load_text(const std::string& text, const std::string& source, const std::vector<std::string>& overrides) {
+  YAML::Node doc = parse_scenario_text(text, source);
+  detail::Origins origins;
+  origins.source = source;
   return detail::load_document(doc, std::move(origins), overrides);
+}
+
+struct ParsedText::Impl {
+  std::string text, source;
+  YAML::Node doc;
+  mutable std::mutex mutex;  // yaml-cpp does not promise that concurrent reads of one node are safe
+};
+
+ParsedText::ParsedText(std::string text, std::string source) {
+  auto impl = std::make_shared<Impl>();
+  impl->doc = parse_scenario_text(text, source);
+  impl->text = std::move(text);
+  impl->source = std::move(source);
+  impl_ = std::move(impl);
+}
+
+Scenario ParsedText::load(const std::vector<std::string>& overrides) const {
+  if (!impl_) throw std::logic_error("scenario::ParsedText::load on an empty ParsedText");
+  YAML::Node doc;
+  {
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+    doc = YAML::Clone(impl_->doc);  // the overrides edit the document: each load edits a copy
+  }
+  detail::Origins origins;
+  origins.source = impl_->source;
+  try {
+    return detail::load_document(doc, std::move(origins), overrides);
+  } catch (const InvalidParameter&) {
+    // A copy keeps no line numbers (yaml-cpp's Clone drops the marks): the message comes from
+    // the text, as load_text gives it.
+    return load_text(impl_->text, impl_->source, overrides);
+  }
 }
 
 void register_builtin_file(std::string name, std::string text) {

@@ -45,7 +45,9 @@ const std::vector<double>& Recorder::column(std::string_view name) const {
   return data_[static_cast<std::size_t>(i)];
 }
 
-void Recorder::write_csv(const std::string& path) const {
+void Recorder::write_csv(const std::string& path) const { write_file_atomic(path, csv_text()); }
+
+std::string Recorder::csv_text() const {
   std::string out;
   out.reserve((rows() + 1) * columns() * 16);
   for (std::size_t c = 0; c < names_.size(); ++c) {
@@ -62,7 +64,7 @@ void Recorder::write_csv(const std::string& path) const {
     }
     out += '\n';
   }
-  write_file_atomic(path, out);
+  return out;
 }
 
 }  // namespace frictionlab::sim

@@ -148,7 +148,7 @@ double draw(const Distribution& d, std::uint64_t stream) {
 scenario::Scenario load_base(const Spec& s, const std::vector<std::string>& extra) {
   std::vector<std::string> o = s.base_overrides;
   o.insert(o.end(), extra.begin(), extra.end());
-  return scenario::load_text(s.base_text, s.base_source, o);
+  return s.base_parsed.load(o);
 }
 
 void parse_base(const Ctx& c, const YAML::Node& b, const fs::path& dir, Spec& s) {
@@ -205,6 +205,7 @@ void parse_base(const Ctx& c, const YAML::Node& b, const fs::path& dir, Spec& s)
     c.fail(b, "base", "must be a scenario name or a mapping");
   }
   try {
+    s.base_parsed = scenario::ParsedText(s.base_text, s.base_source);
     const scenario::Scenario sc = load_base(s, {});
     s.kind = sc.kind;
     s.has_loop_seed = sc.parameters.contains("loop") && sc.parameters["loop"].contains("seed");

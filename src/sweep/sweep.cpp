@@ -36,18 +36,6 @@ std::string hostname() {
   return buf;
 }
 
-std::string trace_text(const sim::Recorder& trace, std::size_t index) {
-  const fs::path tmp = fs::temp_directory_path() /
-                       fmt::format("frictionlab_sweep_trace_{}_{}.csv", ::getpid(), index);
-  trace.write_csv(tmp.string());
-  std::ifstream in(tmp);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  in.close();
-  fs::remove(tmp);
-  return ss.str();
-}
-
 std::size_t shard_total(std::size_t cases, const Shard& sh) {
   return sh.index < cases ? (cases - sh.index + sh.count - 1) / sh.count : 0;
 }
@@ -90,7 +78,7 @@ CaseRow run_case(const Spec& spec, const Case& c, int rank) {
   r.host = hostname();
   const auto t0 = Clock::now();
   try {
-    const scenario::Scenario sc = scenario::load_text(spec.base_text, spec.base_source, case_overrides(spec, c));
+    const scenario::Scenario sc = spec.base_parsed.load(case_overrides(spec, c));
     scenario::RunOptions ro;
     ro.keep_trace = spec.keep_traces;
     const scenario::Outcome o = scenario::run(sc, ro);
@@ -104,7 +92,7 @@ CaseRow run_case(const Spec& spec, const Case& c, int rank) {
         r.metrics.emplace_back(name, v);
       }
     }
-    if (spec.keep_traces && o.trace.rows() > 0) r.trace_csv = trace_text(o.trace, c.index);
+    if (spec.keep_traces && o.trace.rows() > 0) r.trace_csv = o.trace.csv_text();
   } catch (const std::exception& e) {
     r.ok = false;
     r.message = e.what();

@@ -14,6 +14,7 @@
 // registers the paper studies' kinds and files (studies/) in its main.
 #include <cstddef>
 #include <functional>
+#include <memory>
 #include <span>
 #include <string>
 #include <utility>
@@ -62,6 +63,23 @@ inline constexpr std::size_t kMaxScenarioBytes = std::size_t{4} << 20;
 Scenario load(const std::string& path_or_builtin, const std::vector<std::string>& overrides = {});
 // Same, from YAML text already in memory; `source` names it in error messages.
 Scenario load_text(const std::string& text, const std::string& source, const std::vector<std::string>& overrides = {});
+
+// A scenario text parsed once, to be loaded many times with different overrides (a sweep's
+// cases). load(overrides) returns what load_text(text, source, overrides) returns, without
+// parsing the text again (a copy of the parsed document takes about a sixth of the parse); on bad
+// input it throws load_text's own message (re-read from the text then, for its line numbers).
+// Thread-safe; copies share the parsed document.
+class ParsedText {
+ public:
+  ParsedText() = default;  // empty: load() throws std::logic_error
+  // Throws InvalidParameter like load_text on a text that is too large or not YAML.
+  ParsedText(std::string text, std::string source);
+  Scenario load(const std::vector<std::string>& overrides = {}) const;
+
+ private:
+  struct Impl;
+  std::shared_ptr<const Impl> impl_;
+};
 
 // Runs a loaded scenario and checks that a successful run produced exactly the kind's declared
 // metrics (std::logic_error otherwise: a bug in the kind, not in the input).

@@ -35,6 +35,8 @@ class Recorder {
   // CSV with a header "name [unit]"; full double precision (round trip); a non-finite value is
   // an empty cell.
   void write_csv(const std::string& path) const;
+  // The same CSV text, in memory.
+  std::string csv_text() const;
 
  private:
   std::vector<std::string> names_;

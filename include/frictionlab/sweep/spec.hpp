@@ -31,6 +31,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "frictionlab/scenario/scenario.hpp"
+
 namespace frictionlab::sweep {
 
 struct Axis {
@@ -57,6 +59,7 @@ struct Spec {
   std::string text;                      // its text
   std::string base_source;               // the scenario's file path or "scenarios/<name>.yaml"
   std::string base_text;                 // the scenario's YAML, read once
+  scenario::ParsedText base_parsed;      // ... and parsed once (each case loads a copy)
   std::string base_label;                // what `base:` named ("ekbf_rig", "study ekbf-rig case ...")
   std::vector<std::string> base_overrides;  // the study case's overrides, then `set:`
   std::vector<Axis> grid;
