@@ -9,15 +9,16 @@ The same 20 cases of the core study (mass_lugre_pid, PID with and without fricti
   - by `sweep` with --jobs 1, --jobs 2 and under `mpirun -n 3` (rank 0 deals, two workers).
 Prints wall times, the sweep's own overhead (its wall time minus the summed wall_s of its cases,
 read from its database) and checks that every engine stored the same metrics as reproduce.
-Then splits the --jobs 1 overhead into a fixed part per process and a part per case, from the
-same sweep with 20 and with 200 cases (seeds: 10; median of 3 runs each):
-  per case = ((wall_200 - summed_200) - (wall_20 - summed_20)) / 180,
-  fixed    = (wall_20 - summed_20) - 20 * per case.
+Then, because wall times on a shared machine mostly measure the other processes, splits the
+--jobs 1 cost by CPU time (`sweep --profile`: the process's user + system time before the first
+case, the cases' own threads' time, and the rest per case), for the 20 cases and for the same
+sweep with seeds: 10 (200 cases).
 
 Usage: /usr/bin/python3 scripts/sweep_bench.py [BUILD_DIR]   (default build/release)
 """
 import json
 import os
+import re
 import sqlite3
 import subprocess
 import sys
@@ -70,33 +71,32 @@ with tempfile.TemporaryDirectory() as work:
     db = os.path.join(work, "db1.sqlite")
     t_idle = timed([cli, "sweep", spec, "--db", db, "--quiet"])  # every case stored: start-up and validation only
 
-    many = os.path.join(work, "many.yaml")
+    many = os.path.join(work, "many.yaml")  # the same 20 cases x 10 seeds
     with open(spec) as f, open(many, "w") as g:
         g.write(f.read() + "seeds: 10\n")
 
-    def excess(path, n_expected):
-        """median over 3 fresh runs of (wall - summed wall_s), and the mean case wall_s"""
-        out = []
-        for k in range(3):
-            db = os.path.join(work, "split_%d_%d.sqlite" % (n_expected, k))
-            wall = timed([cli, "sweep", path, "--db", db, "--quiet", "--jobs", "1"])
-            n, summed = sqlite3.connect(db).execute("SELECT count(*), sum(wall_s) FROM cases").fetchone()
-            assert n == n_expected, (n, n_expected)
-            out.append((wall - summed, summed / n))
-        out.sort()
-        return out[1]
-    e20, case20 = excess(spec, 20)
-    e200, case200 = excess(many, 200)
-    per_case = (e200 - e20) / 180
-    fixed = e20 - 20 * per_case
+    def profile(path):
+        db = os.path.join(work, "profile_%s.sqlite" % os.path.basename(path))
+        r = subprocess.run([cli, "sweep", path, "--db", db, "--quiet", "--jobs", "1", "--profile"], check=True, env=env,
+                           stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        line = [l for l in r.stderr.splitlines() if l.startswith("profile")][0]
+        m = re.search(r"([0-9.]+) s before the first case.*?, (\d+) case\(s\) ([0-9.]+) s .*?the rest ([0-9.]+) s "
+                      r"\(([0-9.]+) ms per case, ([0-9.]+) % of the cases'.*process ([0-9.]+) s", line)
+        before, n, cases, rest, per_case, pct, total = m.groups()
+        return ("| %s | %s | %s | %s | %s | %s %% | %.1f %% |"
+                % (n, before, cases, rest, per_case, pct, 100 * (float(total) - float(cases)) / float(cases)))
+    split = [profile(spec), profile(many)]
     rows.append("| `sweep` again on the finished database (start-up, spec validation, nothing to run) | — | %.2f | — | — | — | — |"
                 % t_idle)
     print("| engine | workers | wall [s] | cases/s | summed case wall_s [s] | wall − summed/workers | metrics vs reproduce |")
     print("|---|---|---|---|---|---|---|")
     print("\n".join(rows))
     print()
-    print("--jobs 1 overhead split: %.2f ms per case (%.1f %% of the mean case wall_s %.1f ms), "
-          "%.3f s fixed per process (start-up, spec validation, database creation and close)."
-          % (1e3 * per_case, 100 * per_case / case200, 1e3 * case200, fixed))
+    print("CPU time of `sweep --jobs 1 --profile` (user + system, this process):")
+    print()
+    print("| cases | before the first case [s] | the cases' own [s] | the rest [s] | the rest per case [ms] | "
+          "the rest / the cases' | all but the cases / the cases' |")
+    print("|---|---|---|---|---|---|---|")
+    print("\n".join(split))
     print()
     print("Load average before / after: %.1f / %.1f (2 cores)." % (load0, os.getloadavg()[0]))

@@ -233,8 +233,10 @@ TEST(Sweep, BadSpecsExitTwoNamingFileLineKeyAndWriteNothing) {
 TEST(Sweep, JobsShardsAndMpiGiveTheSameTable) {
   const fs::path dir = scratch("engines");
   const fs::path spec = write_spec(dir, "s.yaml", 0.05);
-  Result r = cli({"sweep", spec.string(), "--db", (dir / "j1.sqlite").string(), "--jobs", "1"}, dir / "j1");
+  Result r = cli({"sweep", spec.string(), "--db", (dir / "j1.sqlite").string(), "--jobs", "1", "--profile"}, dir / "j1");
   ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("profile (CPU time, user + system): "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(", 24 case(s) "), std::string::npos) << r.err;
   const std::string t1 = table(dir / "j1.sqlite", dir);
   ASSERT_EQ(lines(t1), 25u) << t1;  // header + 24 cases
   EXPECT_EQ(t1.find(",failed,"), std::string::npos) << t1;

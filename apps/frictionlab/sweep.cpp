@@ -46,7 +46,7 @@ sweep::Journal journal_of(const std::string& j) {
 struct Args {
   std::string spec, db, shard, journal = "wal";
   int jobs = 1;
-  bool quiet = false;
+  bool quiet = false, profile = false;
   std::vector<std::string> shards;
   std::string merge_db, status_db, export_db, csv, report_db, out;
 };
@@ -72,6 +72,15 @@ int run_sweep(const Args& a) {
     o.stop = &g_stop;
     const sweep::RunSummary s = sweep::mpi_available() ? sweep::run_mpi(spec, o) : sweep::run_threads(spec, o);
     if (rank != 0) return 0;
+    if (a.profile && !sweep::mpi_available()) {
+      const double total = sweep::process_cpu_seconds(), rest = total - s.cpu_before_cases_s - s.cases_cpu_s;
+      std::cerr << fmt::format(
+          "profile (CPU time, user + system): {:.3f} s before the first case (start-up, spec validation, database), "
+          "{} case(s) {:.3f} s (their threads: load + run), the rest {:.3f} s ({:.2f} ms per case, {:.1f} % of the "
+          "cases'; dealing, storing, closing); process {:.3f} s\n",
+          s.cpu_before_cases_s, s.ran, s.cases_cpu_s, rest, s.ran ? 1e3 * rest / static_cast<double>(s.ran) : 0.0,
+          s.cases_cpu_s > 0 ? 100.0 * rest / s.cases_cpu_s : 0.0, total);
+    }
     std::cerr << fmt::format("sweep {}: {} cases{}: {} run now, {} stored before, {} failed, {} to do\n", a.db, s.total,
                              o.shard.count > 1 ? fmt::format(" in shard {}", o.shard.text()) : std::string(), s.ran, s.skipped, s.failed, s.remaining);
     if (s.interrupted) {
@@ -102,6 +111,7 @@ Command add_sweep(CLI::App& app) {
   sw->add_option("--journal", a->journal, "wal (local disk) or delete (network file systems: NFS, Lustre, GPFS)")
       ->capture_default_str();
   sw->add_flag("--quiet", a->quiet, "no progress line");
+  sw->add_flag("--profile", a->profile, "print where the process's CPU time went (threads engine; docs/performance.md)");
 
   auto* merge = sw->add_subcommand("merge", "merge shard databases of one spec into --db");
   merge->add_option("SHARDS", a->shards, "shard databases")->required();

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "frictionlab/sweep/sweep.hpp"
 
+#include <sys/resource.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -36,6 +38,12 @@ std::string hostname() {
   return buf;
 }
 
+double thread_cpu_seconds() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 std::size_t shard_total(std::size_t cases, const Shard& sh) {
   return sh.index < cases ? (cases - sh.index + sh.count - 1) / sh.count : 0;
 }
@@ -53,6 +61,13 @@ std::string csv_field(const std::string& s) {
 std::string number_text(double x) { return std::isfinite(x) ? fmt::format("{}", x) : ""; }
 
 }  // namespace
+
+double process_cpu_seconds() {
+  rusage u{};
+  ::getrusage(RUSAGE_SELF, &u);
+  const auto sec = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
+  return sec(u.ru_utime) + sec(u.ru_stime);
+}
 
 std::string Shard::text() const { return count == 1 ? "all" : fmt::format("{}/{}", index, count); }
 
@@ -77,6 +92,7 @@ CaseRow run_case(const Spec& spec, const Case& c, int rank) {
   r.rank = rank;
   r.host = hostname();
   const auto t0 = Clock::now();
+  const double cpu0 = thread_cpu_seconds();
   try {
     const scenario::Scenario sc = spec.base_parsed.load(case_overrides(spec, c));
     scenario::RunOptions ro;
@@ -99,6 +115,7 @@ CaseRow run_case(const Spec& spec, const Case& c, int rank) {
     r.metrics.clear();
   }
   r.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  r.cpu_s = thread_cpu_seconds() - cpu0;
   return r;
 }
 
@@ -192,10 +209,14 @@ RunSummary run_threads(const Spec& spec, const RunOptions& options) {
   };
   detail::Progress progress(options.progress, sum.total, sum.skipped);
   auto store_batch = [&](std::vector<CaseRow>& batch) {
-    for (const auto& r : batch) failed_now += r.ok ? 0 : 1;
+    for (const auto& r : batch) {
+      failed_now += r.ok ? 0 : 1;
+      sum.cases_cpu_s += r.cpu_s;
+    }
     sum.ran += store.insert(batch);
     batch.clear();
   };
+  sum.cpu_before_cases_s = process_cpu_seconds();
   {
     study::TaskPool pool(todo.size(), options.jobs, task, stopped);
     const auto wait = std::chrono::duration<double>(std::min(options.batch_seconds, 0.1));

@@ -39,6 +39,7 @@ struct CaseRow {
   int rank = 0;
   std::vector<std::pair<std::string, double>> metrics;  // NaN stored as NULL
   std::string trace_csv;                                 // empty: none
+  double cpu_s = 0;  // CPU time of the thread that ran it (load + run); not stored (`sweep --profile`)
 };
 
 // A writer's exclusive lock: `<db>.lock`, held (flock) while the object lives; the kernel

@@ -50,7 +50,14 @@ struct RunSummary {
   std::size_t failed = 0;     // failed cases in the database (this shard), old and new
   std::size_t remaining = 0;  // not stored (interrupted)
   bool interrupted = false;
+  // Threads engine, for `sweep --profile`: the process's CPU time (user + system) when the
+  // first case started, and the summed CPU time of the cases run now (their threads').
+  double cpu_before_cases_s = 0;
+  double cases_cpu_s = 0;
 };
+
+// The calling process's CPU time so far (user + system) [s].
+double process_cpu_seconds();
 
 // The outcome of one case as a row (never throws for a failing case: it is stored as failed
 // with the message).
