@@ -30,7 +30,7 @@ frictionlab_hal_module(flplant src/flplant.cpp)
 
 # Headless halrun tests (linuxcnc/tests/hal_loop.py). rtapi_app is not instrumented, so a
 # sanitizer build's module cannot load: there the same period logic is covered by
-# test_linuxcnc_offline (tests/), and the HAL tests run in the release build.
+# test_linuxcnc_core (tests/) and the hal_loop scenario kind (test_scenario), and the HAL tests run in the release build.
 if(FRICTIONLAB_BUILD_TESTS)
   if(CMAKE_CXX_FLAGS MATCHES "-fsanitize")
     message(STATUS "frictionlab: sanitizer build: halrun tests of flcomp/flplant not registered")
