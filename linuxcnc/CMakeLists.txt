@@ -9,7 +9,8 @@ if(NOT FRICTIONLAB_LINUXCNC_INCLUDE_DIR)
 endif()
 # rtapi_app is not instrumented, so a sanitizer build's module cannot load and nothing built here
 # would be tested: the modules, the offline loop and their halrun tests belong to the release
-# build; under the sanitizers tests/test_linuxcnc_core.cpp covers the same period logic.
+# build; under the sanitizers tests/test_linuxcnc_core.cpp and the hal_loop scenario kind
+# (test_scenario) cover the same period logic.
 if(CMAKE_CXX_FLAGS MATCHES "-fsanitize")
   message(STATUS "frictionlab: sanitizer build: flcomp/flplant and their halrun tests are left to the release build")
   return()
@@ -37,7 +38,7 @@ frictionlab_hal_module(flplant src/flplant.cpp)
 
 # Headless halrun tests (linuxcnc/tests/hal_loop.py).
 if(FRICTIONLAB_BUILD_TESTS)
-  foreach(case static observer kalman enable invalid loadrt identical)
+  foreach(case static observer kalman enable feedforward invalid loadrt identical)
     add_test(NAME linuxcnc_hal_${case}
              COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/hal_loop.py ${CMAKE_CURRENT_BINARY_DIR}
                      ${CMAKE_CURRENT_BINARY_DIR}/hal_runs ${case})
@@ -47,16 +48,14 @@ if(FRICTIONLAB_BUILD_TESTS)
   endforeach()
 endif()
 
-# The same loop without HAL (hal_loop.py `offline` compares the two).
-add_executable(flcomp_offline tests/offline_loop.cpp)
-target_include_directories(flcomp_offline PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(flcomp_offline PRIVATE frictionlab::rt frictionlab_warnings)
-if(FRICTIONLAB_BUILD_TESTS)
+# The same loop offline: `frictionlab run linuxcnc_loop` (scenario kind hal_loop, studies/linuxcnc)
+# against the HAL run.
+if(FRICTIONLAB_BUILD_TESTS AND FRICTIONLAB_BUILD_APPS)
   add_test(NAME linuxcnc_hal_offline
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/hal_loop.py ${CMAKE_CURRENT_BINARY_DIR}
                    ${CMAKE_CURRENT_BINARY_DIR}/hal_runs offline)
   set_tests_properties(linuxcnc_hal_offline PROPERTIES SKIP_RETURN_CODE 77 RESOURCE_LOCK linuxcnc_modules
-                       TIMEOUT 300 LABELS linuxcnc)
+                       TIMEOUT 300 LABELS linuxcnc ENVIRONMENT "FRICTIONLAB_CLI=$<TARGET_FILE:frictionlab_cli>")
 endif()
 
 # Per-call cost of the period function (docs/performance.md, "LinuxCNC flcomp").

@@ -2,10 +2,12 @@
 // Scenario files: every error names file, line, key, the bad value and what is allowed.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 
 #include "frictionlab/core/error.hpp"
 #include "frictionlab/scenario/scenario.hpp"
+#include "studies/linuxcnc/linuxcnc.hpp"
 
 using namespace frictionlab;
 
@@ -93,4 +95,70 @@ TEST(Scenario, DescribeListsEveryFieldWithDefaultUnitAndRange) {
   EXPECT_NE(d.find("loop.integrator.method = exact"), std::string::npos) << d;
   EXPECT_NE(d.find("loop.input_limit = inf"), std::string::npos) << d;
   EXPECT_THROW(scenario::describe_kind("nope"), InvalidParameter);
+}
+
+// The LinuxCNC loop offline (studies/linuxcnc, issue 12): hostile values are refused at load
+// naming the key; a run gives finite statistics in joint units and a trace of every sample.
+TEST(Scenario, HalLoopRefusesBadPinsAndRunsTheThreadsPeriods) {
+  const auto error = [](const std::vector<std::string>& sets) {
+    try {
+      scenario::load("linuxcnc_loop", sets);
+    } catch (const InvalidParameter& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(error({"flcomp.mode=7"}).find("flcomp.mode"), std::string::npos);
+  EXPECT_NE(error({"flcomp.kf_order=4"}).find("flcomp.kf_order"), std::string::npos);
+  EXPECT_NE(error({"axis.mass=-1"}).find("axis.mass"), std::string::npos);
+  EXPECT_NE(error({"pid.pgain=nan"}).find("pid.pgain"), std::string::npos);
+  EXPECT_NE(error({"axis.model=magic"}).find("axis.model"), std::string::npos);
+  EXPECT_NE(error({"axis.static=0", "axis.coulomb=0"}).find("axis"), std::string::npos);
+  EXPECT_NE(error({"thread.estimate_from=10"}).find("thread.estimate_from"), std::string::npos);
+  const auto s = scenario::load("linuxcnc_loop", {"thread.samples=200", "thread.estimate_from=0.1", "flcomp.mode=3"});
+  const auto o = scenario::run(s);
+  ASSERT_TRUE(o.run.ok) << o.run.message;
+  EXPECT_EQ(o.trace.rows(), 200u);
+  EXPECT_EQ(o.run.samples, 200u);
+  namespace m = studies::linuxcnc::metric;
+  for (const auto& metric : m::all) EXPECT_TRUE(std::isfinite(o.metrics.get(metric))) << metric.name;
+  EXPECT_GT(o.metrics.get(m::max_abs_error), o.metrics.get(m::rms_error));
+  EXPECT_GT(o.metrics.get(m::max_abs_output), 5.0);  // the Kalman estimate reaches the Coulomb level (10 N)
+}
+
+// A text parsed once and loaded with overrides gives what load_text gives: the same parameters
+// and, on bad input, the same message with its line numbers (issue 13: a sweep's cases).
+TEST(Scenario, ParsedTextLoadsAsLoadTextDoes) {
+  const scenario::ParsedText parsed(kBase, "test.yaml");
+  for (const std::vector<std::string>& sets :
+       {std::vector<std::string>{}, {"pid.kp=2500"}, {"loop.duration=0.02", "plant.friction.lugre.coulomb=2"},
+        {"feedforward.friction=true", "loop.sensor.noise_std=1e-6"}}) {
+    const auto a = parsed.load(sets), b = scenario::load_text(kBase, "test.yaml", sets);
+    EXPECT_EQ(a.parameters, b.parameters);
+    EXPECT_EQ(a.kind, b.kind);
+    EXPECT_EQ(a.overrides, b.overrides);
+    EXPECT_EQ(scenario::run(a).metrics.get(metrics::Metric{"rms_error_m", "m", ""}),
+              scenario::run(b).metrics.get(metrics::Metric{"rms_error_m", "m", ""}));
+  }
+  for (const std::vector<std::string>& sets :
+       {std::vector<std::string>{"plant.inertia=-1"}, {"plant.friction.lugre.sigma0=0"}, {"pid.kq=1"}}) {
+    std::string from_parsed;
+    try {
+      parsed.load(sets);
+    } catch (const InvalidParameter& e) {
+      from_parsed = e.what();
+    }
+    EXPECT_FALSE(from_parsed.empty());
+    EXPECT_EQ(from_parsed, error_of(kBase, sets));
+  }
+  const std::string base_line = error_of(kBase, {"loop.duration=0.0001"});  // control_period > duration: the file's line
+  ASSERT_NE(base_line.find("test.yaml:7:"), std::string::npos) << base_line;
+  try {
+    parsed.load({"loop.duration=0.0001"});
+    ADD_FAILURE() << "accepted a control period longer than the run";
+  } catch (const InvalidParameter& e) {
+    EXPECT_EQ(std::string(e.what()), base_line);
+  }
+  EXPECT_THROW(scenario::ParsedText("kind: [", "bad.yaml"), InvalidParameter);
+  EXPECT_THROW(scenario::ParsedText().load(), std::logic_error);
 }
