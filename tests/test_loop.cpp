@@ -3,6 +3,7 @@
 // per-period path of the plant integration, sensors.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <regex>
@@ -146,4 +147,46 @@ TEST(Loop, OneSampleOfIoDelayShiftsTheAppliedInput) {
   const auto& pid = o.trace.column("u_pid");
   EXPECT_EQ(u[0], 0.0);
   for (std::size_t k = 1; k < u.size(); ++k) EXPECT_DOUBLE_EQ(u[k], pid[k - 1]) << k;
+}
+
+// A worker's next run fills the column memory of its previous one (sim/recorder.hpp) instead of
+// mapping fresh pages, with the same numbers; with the pool off, nothing is kept.
+TEST(Loop, TraceBuffersAreReusedByTheNextRunOnThisThread) {
+  const std::vector<std::string> sets{"loop.duration=0.5"};
+  const std::size_t limit = sim::set_trace_pool_limit(0);  // empties this thread's pool
+  ASSERT_EQ(sim::trace_pool_bytes(), 0u);
+  sim::set_trace_pool_limit(limit);
+  std::vector<const double*> first;
+  std::vector<std::vector<double>> values;
+  std::size_t bytes = 0;
+  {
+    const auto a = run(sets);
+    ASSERT_TRUE(a.run.ok) << a.run.message;
+    for (std::size_t c = 0; c < a.trace.columns(); ++c) {
+      const auto& col = a.trace.column(static_cast<int>(c));
+      first.push_back(col.data());
+      values.push_back(col);
+      bytes += col.capacity() * sizeof(double);
+    }
+  }
+  EXPECT_EQ(sim::trace_pool_bytes(), bytes);
+  {
+    const auto b = run(sets);
+    ASSERT_EQ(b.trace.columns(), values.size());
+    for (std::size_t c = 0; c < b.trace.columns(); ++c) {
+      const auto& col = b.trace.column(static_cast<int>(c));
+      EXPECT_NE(std::find(first.begin(), first.end(), col.data()), first.end()) << b.trace.names()[c];
+      ASSERT_EQ(col.size(), values[c].size());
+      EXPECT_EQ(std::memcmp(col.data(), values[c].data(), col.size() * sizeof(double)), 0) << b.trace.names()[c];
+    }
+    EXPECT_EQ(sim::trace_pool_bytes(), 0u);  // every buffer taken
+  }
+  sim::set_trace_pool_limit(0);
+  { const auto c = run(sets); }
+  EXPECT_EQ(sim::trace_pool_bytes(), 0u);
+  sim::set_trace_pool_limit(bytes / 2);  // a limit keeps the pool below it
+  { const auto d = run(sets); }
+  EXPECT_LE(sim::trace_pool_bytes(), bytes / 2);
+  EXPECT_GT(sim::trace_pool_bytes(), 0u);
+  sim::set_trace_pool_limit(limit);
 }

@@ -22,6 +22,8 @@ struct FlatBaseline {
   std::string study, case_id;     // which frictionlab case it reproduces
   double simulated_seconds = 0.0;
   std::function<double()> run;    // runs the whole case once; returns a metric (kept observable)
+                                  // reuses its trace's buffers from the previous call
+  std::function<double()> run_fresh;  // the same into a trace allocated for this call
   // Runs once and compares with frictionlab's run: fills `report`, returns false on mismatch.
   std::function<bool(std::string& report)> check;
 };
@@ -60,6 +62,11 @@ FlatBaseline make_flat_baseline(const std::string& study, const std::string& cas
   b.run = [c, run_flat, metric, tr = std::make_shared<Trace>()] {
     run_flat(c, *tr);
     return metric(*tr);
+  };
+  b.run_fresh = [c, run_flat, metric] {
+    Trace tr;
+    run_flat(c, tr);
+    return metric(tr);
   };
   b.check = [s, c, run_flat, compare, keep = spec.keep_trace](std::string& report) {
     Trace tr;

@@ -186,7 +186,7 @@ void run_case(Planned& p, std::size_t k, const Options& options, CaseResult& r) 
   }
   r.record = scenario::run_record(p.scenarios[k], r.outcome);
   if (!ro.keep_trace) {  // as documented in study.hpp: only kept traces outlive their case
-    r.outcome.trace = sim::Recorder{};
+    r.outcome.trace.release();  // its memory goes to this worker's pool, for its next case
     r.outcome.figures.clear();
   }
 }
@@ -259,6 +259,12 @@ bool write_study(const Study& study, std::vector<CaseResult>& results, const Opt
 int reproduce(const std::vector<std::string>& names, const Options& options) {
   if (options.jobs < 1) throw InvalidParameter(fmt::format("--jobs must be >= 1, got {}", options.jobs));
   std::vector<Planned> planned = plan(choose(names), options);
+  // This thread only writes reports: the kept traces it frees are not refilled here, so they go
+  // back to the system instead of into a pool (the workers pool theirs for their next cases).
+  struct NoPoolHere {
+    std::size_t previous = sim::set_trace_pool_limit(0);
+    ~NoPoolHere() { sim::set_trace_pool_limit(previous); }
+  } no_pool_here;
   check_output_dir(options.out);  // before the cases run, not after them
   const OutputLock out_lock(options.out);
   struct Task {
