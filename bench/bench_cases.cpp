@@ -55,7 +55,8 @@ void run_case(benchmark::State& state, const scenario::Scenario& s, const scenar
 void register_cases() {
   static std::vector<std::unique_ptr<scenario::Scenario>> loaded;  // alive while benchmarks run
   for (const auto& st : study::studies()) {
-    study::Options opts;  // full durations, default settings
+    study::Options opts;  // full durations, default settings, and the reference (CVODE) cases
+    opts.reference = true;
     for (const auto& c : st.cases(opts)) {
       loaded.push_back(std::make_unique<scenario::Scenario>(scenario::load(c.scenario, c.overrides)));
       const scenario::Scenario* s = loaded.back().get();

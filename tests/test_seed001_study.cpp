@@ -4,6 +4,7 @@
 // reference (computed here, not taken from the paper), and short runs of both studies.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -126,9 +127,39 @@ TEST(Seed001Studies, QuickRunsWriteReportsAndResultsWithStableKeys) {
   std::ifstream sim(o.out / "ekbf-sim" / "report.md");
   const std::string report((std::istreambuf_iterator<char>(sim)), std::istreambuf_iterator<char>());
   EXPECT_NE(report.find("8.72e-04"), std::string::npos) << "paper's adaptive LuGre number beside ours";
+  EXPECT_NE(report.find("`frictionlab reproduce ekbf-sim --reference` adds it"), std::string::npos)
+      << "the left-out CVODE row says how to get it";
   std::ifstream rig(o.out / "ekbf-rig" / "report.md");
   const std::string rig_report((std::istreambuf_iterator<char>(rig)), std::istreambuf_iterator<char>());
   EXPECT_NE(rig_report.find("Like Table 1"), std::string::npos);
   EXPECT_NE(rig_report.find("65.15"), std::string::npos);
   std::filesystem::remove_all(o.out);
+}
+
+// The CVODE reference case is out of the default (full) run and back with --reference, as the
+// same scenario and overrides it always had; --quick never has it.
+TEST(Seed001Studies, CvodeReferenceCaseRunsOnlyWithReference) {
+  const study::Study* sim = study::find_study("ekbf-sim");
+  ASSERT_NE(sim, nullptr);
+  const auto has_cvode = [&](const study::Options& o) {
+    for (const auto& c : sim->cases(o))
+      if (c.id == "A4.36mrad_adaptive_dahl_cvode") {
+        EXPECT_NE(std::find(c.overrides.begin(), c.overrides.end(), "loop.integrator.method=cvode"), c.overrides.end());
+        EXPECT_NE(std::find(c.overrides.begin(), c.overrides.end(), "loop.integrator.rtol=1e-8"), c.overrides.end());
+        EXPECT_NE(std::find(c.overrides.begin(), c.overrides.end(), "loop.duration=10"), c.overrides.end());
+        return true;
+      }
+    return false;
+  };
+  study::Options o;
+  EXPECT_FALSE(has_cvode(o)) << "default run";
+  o.reference = true;
+  EXPECT_TRUE(has_cvode(o)) << "--reference";
+  o.quick = true;
+  EXPECT_FALSE(has_cvode(o)) << "--quick --reference";
+  for (const auto& st : study::studies()) {  // no other study runs CVODE by default
+    for (const auto& c : st.cases(study::Options{}))
+      EXPECT_EQ(std::find(c.overrides.begin(), c.overrides.end(), "loop.integrator.method=cvode"), c.overrides.end())
+          << st.name << "/" << c.id;
+  }
 }

@@ -25,6 +25,8 @@ Command add_reproduce(CLI::App& app) {
   repro->add_option("--jobs", args->options.jobs, "cases run concurrently (default: all cores)");
   repro->add_flag("--quick", args->options.quick, "reduced durations (a smoke test of the machinery)");
   repro->add_flag("--traces", args->options.traces, "write every case's trace CSV");
+  repro->add_flag("--reference", args->options.reference,
+                  "also run the reference-integrator (CVODE) cases, left out by default for their cost");
   repro->add_flag("--quiet", args->options.quiet, "no progress on stderr");
   repro->add_option("--set", args->options.overrides, "override a field of every case: a.b.c=value (repeatable)");
   return {repro, [args] {

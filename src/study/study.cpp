@@ -202,6 +202,7 @@ bool write_study(const Study& study, std::vector<CaseResult>& results, const Opt
   rb.markdown("# " + study.title);
   std::string invocation = study.name;
   if (options.quick) invocation += " --quick";
+  if (options.reference) invocation += " --reference";
   for (const auto& o : options.overrides) invocation += " --set " + o;
   std::string caveat;
   if (options.quick) caveat += " (--quick: reduced durations, numbers are not the full study's)";
@@ -229,6 +230,7 @@ bool write_study(const Study& study, std::vector<CaseResult>& results, const Opt
   j["title"] = study.title;
   j["version"] = kVersion;
   j["quick"] = options.quick;
+  j["reference"] = options.reference;  // the reference-integrator cases were run
   j["overrides"] = options.overrides;  // --set, applied to every case
   j["cases"] = nlohmann::json::array();
   std::vector<std::filesystem::path> written = rb.figure_files();

@@ -88,7 +88,10 @@ std::vector<Case> sim_cases(const study::Options& o) {
   }
   // The same adaptive Dahl case through the reference integrator and the Kalman-Bucy form.
   const std::string amp = "control.reference.amplitude=" + num(sim_amplitudes()[0].value);
-  if (!o.quick)  // CVODE is slow; tests/test_seed001_study.cpp compares with it in CI
+  // CVODE is the reference, not the study: it costs more than every other case of the study
+  // together, so it runs only with --reference (tests/test_seed001_study.cpp compares exact with
+  // CVODE in CI, on shorter runs).
+  if (!o.quick && o.reference)
     cases.push_back({"A4.36mrad_adaptive_dahl_cvode",
                    {{"condition", "A4.36mrad"}, {"compensator", "adaptive_dahl"}, {"integrator", "cvode"},
                     {"filter_form", "discrete"}},
@@ -173,12 +176,16 @@ void sim_report(const std::vector<CaseResult>& results, ReportBuilder& rb) {
              {base + "_continuous", "exact / continuous (Kalman-Bucy)"},
              {"A4.36mrad_kf2", "KF order 2: exact / discrete"},
              {"A4.36mrad_kf2_continuous", "KF order 2: exact / continuous (Kalman-Bucy)"}}) {
-      if (!find(results, id)) continue;  // the CVODE case is left out of quick runs
+      if (!find(results, id)) continue;  // the CVODE case runs only with --reference
       const double v = case_metric(results, id, metric::rms_error);
       t.rows.push_back({label, sci_or_failed(v), std::isnan(v) ? "—" : study::fmt_percent(study::percent_change(ref, v))});
     }
     t.note = "rk4 is refused for this scenario before it runs: the LuGre bristle rate σ0|v|/g is unbounded where "
              "the level reaches zero (sim::check_integrator).";
+    if (!find(results, base + "_cvode"))
+      t.note += " The CVODE BDF (rtol 1e-8) row of this table is a reference run, left out by default for its "
+                "cost (about 2.6 s of CPU, more than the rest of the study): `frictionlab reproduce ekbf-sim "
+                "--reference` adds it.";
     rb.table(t);
   }
   rb.markdown(

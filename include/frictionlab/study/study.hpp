@@ -51,6 +51,8 @@ struct Options {
   bool quick = false;    // reduced durations for CI (each study decides how)
   bool traces = false;   // write every case's trace CSV
   bool quiet = false;    // no progress on stderr
+  bool reference = false;  // also the reference-integrator (CVODE) cases, left out by default for
+                           // their cost (docs/performance.md); each study decides which they are
   int jobs = 1;
   std::vector<std::string> overrides;  // a.b.c=value applied to every case after its own
 };
