@@ -166,11 +166,40 @@ std::vector<Planned> plan(const std::vector<const Study*>& chosen, const Options
   return planned;
 }
 
+// A case's expected cost in plant sub-steps, from its parameters: loop.duration / control_period
+// x sub-steps (a CVODE period costs about 160 exact sub-steps, docs/performance.md), times the
+// runs of a constant-velocity sweep. Only an order for scheduling: longest first, so that the
+// last case to finish is a short one; results never depend on it.
+double expected_cost(const nlohmann::json& p) {
+  if (!p.contains("loop") || !p["loop"].is_object()) return 0.0;
+  const auto& loop = p["loop"];
+  const auto number = [](const nlohmann::json& j, const char* key, double fallback) {
+    return j.contains(key) && j[key].is_number() ? j[key].get<double>() : fallback;
+  };
+  const double period = number(loop, "control_period", 0.0);
+  if (!(period > 0.0)) return 0.0;
+  double duration = number(loop, "duration", 0.0), runs = 1.0;
+  if (p.contains("experiment") && p["experiment"].is_object()) {
+    const auto& e = p["experiment"];
+    if (e.contains("speeds") && e["speeds"].is_array() && e.contains("settle_time")) {
+      runs = static_cast<double>(e["speeds"].size()) * (e.value("both_directions", false) ? 2.0 : 1.0);
+      duration = number(e, "settle_time", 0.0) + number(e, "average_time", 0.0);
+    }
+  }
+  double per_period = 1.0;
+  if (loop.contains("integrator") && loop["integrator"].is_object()) {
+    const auto& in = loop["integrator"];
+    per_period = in.value("method", std::string()) == "cvode" ? 160.0 : number(in, "substeps", 1.0);
+  }
+  return runs * duration / period * per_period;
+}
+
 // Runs one case; a case that throws is a failed case, not the end of the others.
 void run_case(Planned& p, std::size_t k, const Options& options, CaseResult& r) {
   const Case& c = p.cases[k];
   scenario::RunOptions ro;
   ro.keep_trace = c.keep_trace || options.traces;
+  ro.figures = p.study->case_figures;
   r.spec = c;
   try {
     r.outcome = scenario::run(p.scenarios[k], ro);
@@ -275,6 +304,17 @@ int reproduce(const std::vector<std::string>& names, const Options& options) {
   std::vector<Task> tasks;
   for (std::size_t s = 0; s < planned.size(); ++s)
     for (std::size_t k = 0; k < planned[s].cases.size(); ++k) tasks.push_back({s, k});
+  {  // longest first (stable: equal costs keep list order)
+    std::vector<double> cost(tasks.size());
+    for (std::size_t i = 0; i < tasks.size(); ++i)
+      cost[i] = expected_cost(planned[tasks[i].study].scenarios[tasks[i].index].parameters);
+    std::vector<std::size_t> order(tasks.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cost[a] > cost[b]; });
+    std::vector<Task> sorted;
+    for (std::size_t i : order) sorted.push_back(tasks[i]);
+    tasks = std::move(sorted);
+  }
 
   const bool progress = !options.quiet && ::isatty(2);
   std::mutex mutex;  // guards Planned::remaining, `finished` and the progress line

@@ -113,7 +113,7 @@ scenario::Outcome simulate_stack(const Plant& plant, const Config<PlantParams>& 
   OnlineMetrics online(c.metrics);
   out.run = sim::simulate(plant, stack, c.loop, &out.trace, online);
   online.set(out);
-  if (o.keep_trace) add_figures(out);
+  if (o.keep_trace && o.figures) add_figures(out);
   return out;
 }
 

@@ -383,10 +383,10 @@ void rig_report(const std::vector<CaseResult>& results, ReportBuilder& rb) {
 void register_studies() {
   study::register_study({"ekbf-sim", "Seed 001 simulation study: gear train, time-varying LuGre friction",
                          "gear train, LuGre with levels through zero; ALM, ADM, KF I-III vs the paper's Fig. 4 RMS",
-                         sim_cases, sim_report});
+                         sim_cases, sim_report, false});
   study::register_study({"ekbf-rig", "Seed 001 experimental study, simulated: DC-motor inertia rig",
                          "inertia rig unloaded/loaded at 0.1/0.3/1 Hz; PID, DM, ADM, KF I-III; Table 1 and Fig. 3",
-                         rig_cases, rig_report});
+                         rig_cases, rig_report, false});
 }
 
 }  // namespace frictionlab::studies::seed001

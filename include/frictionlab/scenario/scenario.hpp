@@ -39,6 +39,7 @@ struct Outcome {
 // Options a run takes from the command line or the study runner, not from the file.
 struct RunOptions {
   bool keep_trace = true;  // false: the run may skip recording signals it doesn't need for metrics
+  bool figures = true;     // false: leave Outcome::figures empty (a study whose report draws its own)
 };
 
 // A loaded, validated scenario, ready to run.

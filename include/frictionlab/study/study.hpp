@@ -90,6 +90,8 @@ struct Study {
   std::string summary;  // one line for `frictionlab list`
   std::function<std::vector<Case>(const Options&)> cases;
   std::function<void(const std::vector<CaseResult>&, ReportBuilder&)> report;
+  bool case_figures = true;  // the report draws the cases' own Outcome::figures; false: they are
+                             // not built (their copies of the trace's columns cost memory and time)
 };
 
 // Registration: the program that offers the studies registers them (the command line does it in
@@ -98,8 +100,8 @@ void register_study(Study s);
 const std::vector<Study>& studies();
 const Study* find_study(const std::string& name);
 
-// Runs the cases of all chosen studies on one pool of `jobs` threads (in list order, so a long
-// case of one study overlaps the next study's cases) while the calling thread builds each
+// Runs the cases of all chosen studies on one pool of `jobs` threads (the longest first, by
+// their plant sub-steps, so that the run does not end waiting on one long case) while the calling thread builds each
 // study's report, in study order, as soon as that study's cases are done, then frees its
 // traces. Results do not depend on `jobs`. Returns 0 when every case ran, 1 when any failed, 2
 // when any was refused as bad input. A study named twice runs once.
