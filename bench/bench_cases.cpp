@@ -4,7 +4,7 @@
 // `realtime_factor` is simulated seconds per wall-clock second.
 //
 // Both sides of a flat comparison are charged for their trace memory the same way:
-//   BM_case/X, BM_flat/X              the trace's buffers are reused from the previous iteration
+//   BM_case/X, BM_flat/X              the trace's buffers are reused from the previous run
 //                                     (frictionlab: the recorder's per-thread pool, as a study or
 //                                     sweep worker reuses them across its cases; flat: its own
 //                                     trace, cleared and refilled);
@@ -41,6 +41,9 @@ void count_faults(benchmark::State& state, double before) {
 void run_case(benchmark::State& state, const scenario::Scenario& s, const scenario::RunOptions& ro, bool fresh) {
   const std::size_t limit = sim::trace_pool_limit();
   if (fresh) sim::set_trace_pool_limit(0);
+  // A worker's next case: one untimed run first, so that even a single timed iteration finds
+  // the pool filled (another benchmark, a fresh one, may have emptied it).
+  else if (sim::trace_pool_bytes() == 0) benchmark::DoNotOptimize(s.run(ro).metrics.entries().data());
   const double faults = minor_faults();
   for (auto _ : state) {
     scenario::Outcome o = s.run(ro);

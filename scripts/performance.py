@@ -700,12 +700,15 @@ against 1 % of the largest x tracking error.
     md.append("\n## Where a target is missed, why, and what would close it\n")
     md.append(ANALYSIS(rows, rt_cpu, wp_by_case, flat_ratios, worst_comp, speedup, all_wall, all_rss, whole,
                        sweep_by_study))
-    # The Python package's section is measured by python/bench/bench_python.py; keep it.
+    # The speed round 2 notes (measured by hand, commands beside the numbers) and the Python
+    # package's section (python/bench/bench_python.py) are not measured here; keep them.
     if os.path.exists(a.out):
         with open(a.out) as f:
             previous = f.read()
-        if "\n## Python package" in previous:
-            md.append("\n## Python package" + previous.split("\n## Python package", 1)[1].rstrip("\n") + "\n")
+        kept = [previous.find(h) for h in ("\n## Speed round 2", "\n## Python package")]
+        kept = [k for k in kept if k >= 0]
+        if kept:
+            md.append(previous[min(kept):].rstrip("\n") + "\n")
     with open(a.out, "w") as f:
         f.write("\n".join(md))
 
