@@ -166,11 +166,40 @@ std::vector<Planned> plan(const std::vector<const Study*>& chosen, const Options
   return planned;
 }
 
+// A case's expected cost in plant sub-steps, from its parameters: loop.duration / control_period
+// x sub-steps (a CVODE period costs about 160 exact sub-steps, docs/performance.md), times the
+// runs of a constant-velocity sweep. Only an order for scheduling: longest first, so that the
+// last case to finish is a short one; results never depend on it.
+double expected_cost(const nlohmann::json& p) {
+  if (!p.contains("loop") || !p["loop"].is_object()) return 0.0;
+  const auto& loop = p["loop"];
+  const auto number = [](const nlohmann::json& j, const char* key, double fallback) {
+    return j.contains(key) && j[key].is_number() ? j[key].get<double>() : fallback;
+  };
+  const double period = number(loop, "control_period", 0.0);
+  if (!(period > 0.0)) return 0.0;
+  double duration = number(loop, "duration", 0.0), runs = 1.0;
+  if (p.contains("experiment") && p["experiment"].is_object()) {
+    const auto& e = p["experiment"];
+    if (e.contains("speeds") && e["speeds"].is_array() && e.contains("settle_time")) {
+      runs = static_cast<double>(e["speeds"].size()) * (e.value("both_directions", false) ? 2.0 : 1.0);
+      duration = number(e, "settle_time", 0.0) + number(e, "average_time", 0.0);
+    }
+  }
+  double per_period = 1.0;
+  if (loop.contains("integrator") && loop["integrator"].is_object()) {
+    const auto& in = loop["integrator"];
+    per_period = in.value("method", std::string()) == "cvode" ? 160.0 : number(in, "substeps", 1.0);
+  }
+  return runs * duration / period * per_period;
+}
+
 // Runs one case; a case that throws is a failed case, not the end of the others.
 void run_case(Planned& p, std::size_t k, const Options& options, CaseResult& r) {
   const Case& c = p.cases[k];
   scenario::RunOptions ro;
   ro.keep_trace = c.keep_trace || options.traces;
+  ro.figures = p.study->case_figures;
   r.spec = c;
   try {
     r.outcome = scenario::run(p.scenarios[k], ro);
@@ -186,7 +215,7 @@ void run_case(Planned& p, std::size_t k, const Options& options, CaseResult& r) 
   }
   r.record = scenario::run_record(p.scenarios[k], r.outcome);
   if (!ro.keep_trace) {  // as documented in study.hpp: only kept traces outlive their case
-    r.outcome.trace = sim::Recorder{};
+    r.outcome.trace.release();  // its memory goes to this worker's pool, for its next case
     r.outcome.figures.clear();
   }
 }
@@ -202,6 +231,7 @@ bool write_study(const Study& study, std::vector<CaseResult>& results, const Opt
   rb.markdown("# " + study.title);
   std::string invocation = study.name;
   if (options.quick) invocation += " --quick";
+  if (options.reference) invocation += " --reference";
   for (const auto& o : options.overrides) invocation += " --set " + o;
   std::string caveat;
   if (options.quick) caveat += " (--quick: reduced durations, numbers are not the full study's)";
@@ -229,6 +259,7 @@ bool write_study(const Study& study, std::vector<CaseResult>& results, const Opt
   j["title"] = study.title;
   j["version"] = kVersion;
   j["quick"] = options.quick;
+  j["reference"] = options.reference;  // the reference-integrator cases were run
   j["overrides"] = options.overrides;  // --set, applied to every case
   j["cases"] = nlohmann::json::array();
   std::vector<std::filesystem::path> written = rb.figure_files();
@@ -259,6 +290,12 @@ bool write_study(const Study& study, std::vector<CaseResult>& results, const Opt
 int reproduce(const std::vector<std::string>& names, const Options& options) {
   if (options.jobs < 1) throw InvalidParameter(fmt::format("--jobs must be >= 1, got {}", options.jobs));
   std::vector<Planned> planned = plan(choose(names), options);
+  // This thread only writes reports: the kept traces it frees are not refilled here, so they go
+  // back to the system instead of into a pool (the workers pool theirs for their next cases).
+  struct NoPoolHere {
+    std::size_t previous = sim::set_trace_pool_limit(0);
+    ~NoPoolHere() { sim::set_trace_pool_limit(previous); }
+  } no_pool_here;
   check_output_dir(options.out);  // before the cases run, not after them
   const OutputLock out_lock(options.out);
   struct Task {
@@ -267,6 +304,17 @@ int reproduce(const std::vector<std::string>& names, const Options& options) {
   std::vector<Task> tasks;
   for (std::size_t s = 0; s < planned.size(); ++s)
     for (std::size_t k = 0; k < planned[s].cases.size(); ++k) tasks.push_back({s, k});
+  {  // longest first (stable: equal costs keep list order)
+    std::vector<double> cost(tasks.size());
+    for (std::size_t i = 0; i < tasks.size(); ++i)
+      cost[i] = expected_cost(planned[tasks[i].study].scenarios[tasks[i].index].parameters);
+    std::vector<std::size_t> order(tasks.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cost[a] > cost[b]; });
+    std::vector<Task> sorted;
+    for (std::size_t i : order) sorted.push_back(tasks[i]);
+    tasks = std::move(sorted);
+  }
 
   const bool progress = !options.quiet && ::isatty(2);
   std::mutex mutex;  // guards Planned::remaining, `finished` and the progress line
