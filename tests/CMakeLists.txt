@@ -99,6 +99,22 @@ if(FRICTIONLAB_CLANGXX)
   add_test(NAME fuzz_csv COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run.sh ${fuzz_csv}
            ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/csv_corpus ${CMAKE_CURRENT_BINARY_DIR}/fuzz_csv_new 20000)
   set_tests_properties(fuzz_csv PROPERTIES LABELS fuzz TIMEOUT 120)
+  # The scenario loader (with --set) and the sweep spec: their sources (and the field code) built by
+  # clang with libFuzzer's instrumentation, ASan and UBSan (tests/fuzz/clang.sh), linked against the
+  # ordinary build of the rest; not in a sanitized build, whose libraries carry GCC's sanitizers.
+  if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
+    foreach(fuzz scenario spec)
+      add_executable(fuzz_${fuzz} fuzz/fuzz_${fuzz}.cpp ${PROJECT_SOURCE_DIR}/src/scenario/scenario.cpp
+                     ${PROJECT_SOURCE_DIR}/src/core/fields.cpp ${PROJECT_SOURCE_DIR}/src/sweep/spec.cpp)
+      target_link_libraries(fuzz_${fuzz} PRIVATE frictionlab_studies)
+      set_target_properties(fuzz_${fuzz} PROPERTIES
+        CXX_COMPILER_LAUNCHER "${CMAKE_CURRENT_SOURCE_DIR}/fuzz/clang.sh;compile;${FRICTIONLAB_CLANGXX}"
+        RULE_LAUNCH_LINK "${CMAKE_CURRENT_SOURCE_DIR}/fuzz/clang.sh link ${FRICTIONLAB_CLANGXX}")
+      add_test(NAME fuzz_${fuzz} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run.sh $<TARGET_FILE:fuzz_${fuzz}>
+               ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/${fuzz}_corpus ${CMAKE_CURRENT_BINARY_DIR}/fuzz_${fuzz}_new 2000)
+      set_tests_properties(fuzz_${fuzz} PROPERTIES LABELS fuzz TIMEOUT 120)
+    endforeach()
+  endif()
 endif()
 
 # The sweep verb end to end (threads, shards, MPI when built with it, kills and resumes).

@@ -183,6 +183,14 @@ TEST(Sweep, BadSpecsExitTwoNamingFileLineKeyAndWriteNothing) {
       {"not_field.yaml", "base: mass_lugre_pid\ngrid:\n  plant.inertai: [1, 2]\n", "not_field.yaml:3: grid.plant.inertai"},
       {"bad_value.yaml", "base: mass_lugre_pid\ngrid:\n  plant.inertia: [1, -2]\n", "bad_value.yaml:3: grid.plant.inertia = -2"},
       {"bad_metric.yaml", "base: mass_lugre_pid\nmetrics: [rms_error_m, rms_eror]\n", "bad_metric.yaml:2: metrics[1]"},
+      // Found by tests/fuzz/fuzz_spec: a list or mapping as a key escaped as a yaml-cpp exception.
+      {"list_key.yaml", "base: mass_lugre_pid\ngrid:\n  [a, b]: [1, 2]\n", "list_key.yaml:3: grid has a list as a key"},
+      {"map_key.yaml", "base: mass_lugre_pid\nrandom:\n  {x: 1}: {dist: uniform, low: 0, high: 1}\n",
+       "map_key.yaml:3: random has a mapping as a key"},
+      {"top_key.yaml", "base: mass_lugre_pid\n[seed]: 1\n", "top_key.yaml:2: the spec has a list as a key"},
+      {"set_key.yaml", "base: {scenario: mass_lugre_pid, set: {[a]: 1}}\n", "set_key.yaml:1: base.set has a list as a key"},
+      // A long value is echoed cut to 80 characters, with its length.
+      {"long_value.yaml", "base: mass_lugre_pid\nseed: " + std::string(5000, '9') + "x\n", "... (5001 bytes in all)"},
   };
   for (const auto& b : bad) {
     std::ofstream(dir / b.name) << b.text;

@@ -14,6 +14,7 @@
 #include <fmt/format.h>
 
 #include "frictionlab/core/error.hpp"
+#include "frictionlab/scenario/kind.hpp"
 #include "frictionlab/scenario/scenario.hpp"
 #include "frictionlab/study/study.hpp"
 
@@ -21,6 +22,7 @@ namespace frictionlab::sweep {
 namespace {
 
 namespace fs = std::filesystem;
+using scenario::detail::shown;  // a user's text in a message: at most 80 characters
 
 std::uint64_t splitmix64(std::uint64_t x) {
   x += 0x9E3779B97F4A7C15ull;
@@ -57,7 +59,7 @@ struct Ctx {
     if (s == ".inf" || s == "-.inf" || s == ".nan") fail(n, key, fmt::format("must be finite, got {}", s));
     auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), x);
     if (ec != std::errc{} || p != s.data() + s.size() || !std::isfinite(x))
-      fail(n, key, fmt::format("must be a finite number, got '{}'", s));
+      fail(n, key, fmt::format("must be a finite number, got '{}'", shown(s)));
     return x;
   }
   long long integer(const YAML::Node& n, const std::string& key, long long lo, long long hi) const {
@@ -65,17 +67,23 @@ struct Ctx {
     const std::string& s = n.Scalar();
     long long x = 0;
     auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), x);
-    if (ec != std::errc{} || p != s.data() + s.size()) fail(n, key, fmt::format("must be an integer, got '{}'", s));
+    if (ec != std::errc{} || p != s.data() + s.size()) fail(n, key, fmt::format("must be an integer, got '{}'", shown(s)));
     if (x < lo || x > hi) fail(n, key, fmt::format("must be in [{}, {}], got {}", lo, hi, x));
     return x;
   }
+  // A mapping's key: a name (a YAML list or mapping as a key is refused, not a yaml-cpp exception).
+  std::string key(const YAML::Node& k, const std::string& where) const {
+    if (!k.IsScalar())
+      fail(k, where.empty() ? "the spec" : where, fmt::format("has a {} as a key; keys are names", k.IsSequence() ? "list" : "mapping"));
+    return k.Scalar();
+  }
   void known(const YAML::Node& map, const std::set<std::string>& allowed, const std::string& where) const {
     for (const auto& kv : map) {
-      const std::string k = kv.first.as<std::string>();
+      const std::string k = key(kv.first, where);
       if (!allowed.count(k)) {
         std::string all;
         for (const auto& a : allowed) all += (all.empty() ? "" : ", ") + a;
-        fail(kv.first, where.empty() ? k : where + "." + k,
+        fail(kv.first, where.empty() ? shown(k) : where + "." + shown(k),
              fmt::format("is not a key of {} (allowed: {})", where.empty() ? "a sweep spec" : where, all));
       }
     }
@@ -162,7 +170,7 @@ void parse_base(const Ctx& c, const YAML::Node& b, const fs::path& dir, Spec& s)
     } else {
       fs::path p = name;
       if (p.is_relative()) p = dir / p;
-      if (!fs::exists(p)) c.fail(n, key, fmt::format("'{}' is neither a built-in scenario nor a file", name));
+      if (!fs::exists(p)) c.fail(n, key, fmt::format("'{}' is neither a built-in scenario nor a file", shown(name)));
       s.base_text = read_text(p, "the base scenario");
       s.base_source = p.string();
     }
@@ -178,12 +186,12 @@ void parse_base(const Ctx& c, const YAML::Node& b, const fs::path& dir, Spec& s)
     } else if (b["study"] && b["case"]) {
       const std::string name = value_text(b["study"]), id = value_text(b["case"]);
       const study::Study* st = study::find_study(name);
-      if (!st) c.fail(b["study"], "base.study", fmt::format("no study '{}'", name));
+      if (!st) c.fail(b["study"], "base.study", fmt::format("no study '{}'", shown(name)));
       const auto cases = st->cases(study::Options{});
       const study::Case* found = nullptr;
       for (const auto& k : cases)
         if (k.id == id) found = &k;
-      if (!found) c.fail(b["case"], "base.case", fmt::format("study {} has no case '{}'", name, id));
+      if (!found) c.fail(b["case"], "base.case", fmt::format("study {} has no case '{}'", name, shown(id)));
       const std::string* t = scenario::builtin_text(found->scenario);
       if (t) {
         s.base_text = *t;
@@ -199,7 +207,7 @@ void parse_base(const Ctx& c, const YAML::Node& b, const fs::path& dir, Spec& s)
     }
     if (const YAML::Node set = b["set"]) {
       if (!set.IsMap()) c.fail(set, "base.set", "must be a mapping of scenario keys to values");
-      for (const auto& kv : set) s.base_overrides.push_back(kv.first.as<std::string>() + "=" + value_text(kv.second));
+      for (const auto& kv : set) s.base_overrides.push_back(c.key(kv.first, "base.set") + "=" + value_text(kv.second));
     }
   } else {
     c.fail(b, "base", "must be a scenario name or a mapping");
@@ -222,7 +230,7 @@ std::vector<std::string> range_values(const Ctx& c, const YAML::Node& n, const s
   const long long count = c.integer(n["count"], key + ".count", 1, 1000000);
   std::string scale = "lin";
   if (n["scale"]) scale = value_text(n["scale"]);
-  if (scale != "lin" && scale != "log") c.fail(n["scale"], key + ".scale", fmt::format("must be lin or log, got '{}'", scale));
+  if (scale != "lin" && scale != "log") c.fail(n["scale"], key + ".scale", fmt::format("must be lin or log, got '{}'", shown(scale)));
   if (scale == "log" && (from <= 0 || to <= 0))
     c.fail(n, key, fmt::format("a log range needs from > 0 and to > 0, got from {} to {}", from, to));
   std::vector<std::string> v;
@@ -336,8 +344,8 @@ Spec load_spec_text(const std::string& text, const std::string& source, const st
   if (const YAML::Node g = doc["grid"]) {
     if (!g.IsMap() || g.size() == 0) c.fail(g, "grid", "is empty: give scenario keys with lists or ranges of values");
     for (const auto& kv : g) {
-      const std::string key = kv.first.as<std::string>();
-      const std::string where = "grid." + key;
+      const std::string key = c.key(kv.first, "grid");
+      const std::string where = "grid." + shown(key);
       if (!seen.insert(key).second) c.fail(kv.first, where, "is given twice");
       Axis a;
       a.key = key;
@@ -357,8 +365,8 @@ Spec load_spec_text(const std::string& text, const std::string& source, const st
   if (const YAML::Node r = doc["random"]) {
     if (!r.IsMap() || r.size() == 0) c.fail(r, "random", "is empty: give scenario keys with distributions");
     for (const auto& kv : r) {
-      const std::string key = kv.first.as<std::string>();
-      const std::string where = "random." + key;
+      const std::string key = c.key(kv.first, "random");
+      const std::string where = "random." + shown(key);
       if (!seen.insert(key).second) c.fail(kv.first, where, "is already swept");
       const YAML::Node& n = kv.second;
       if (!n.IsMap() || !n["dist"]) c.fail(n, where, "must be a mapping {dist: uniform | log-uniform | normal, ...}");
@@ -378,7 +386,7 @@ Spec load_spec_text(const std::string& text, const std::string& source, const st
         d.std = c.number(n["std"], where + ".std");
         if (d.std <= 0) c.fail(n["std"], where + ".std", fmt::format("must be > 0, got {}", d.std));
       } else {
-        c.fail(n["dist"], where + ".dist", fmt::format("must be uniform, log-uniform or normal, got '{}'", dist));
+        c.fail(n["dist"], where + ".dist", fmt::format("must be uniform, log-uniform or normal, got '{}'", shown(dist)));
       }
       if (!n["low"] || !n["high"]) c.fail(n, where, fmt::format("{} needs bounds low and high", dist));
       d.low = c.number(n["low"], where + ".low");
@@ -414,7 +422,7 @@ Spec load_spec_text(const std::string& text, const std::string& source, const st
       for (const auto& d : s.metrics) declared = declared || d == m;
       if (!declared)
         c.fail(n[i], fmt::format("metrics[{}]", i),
-               fmt::format("'{}' is not a metric of kind {} (it has: {})", m, s.kind, fmt::join(s.metrics, ", ")));
+               fmt::format("'{}' is not a metric of kind {} (it has: {})", shown(m), s.kind, fmt::join(s.metrics, ", ")));
       wanted.insert(m);
     }
     std::vector<std::string> kept;

@@ -8,4 +8,5 @@ if [ -n "${FRICTIONLAB_SANITIZED:-}" ]; then runs=$((runs / 10)); fi
 rm -rf "$scratch"
 mkdir -p "$scratch"
 exec "$fuzzer" -seed=1 -runs="$runs" -max_len=4096 -timeout=10 -rss_limit_mb=1024 -print_final_stats=1 \
+  -artifact_prefix="$scratch/" \
   "$scratch" "$corpus"

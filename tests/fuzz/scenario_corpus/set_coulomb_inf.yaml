@@ -1,0 +1,2 @@
+kind: ekbf_rig
+#set plant.friction.lugre.coulomb=.inf

@@ -1,0 +1,3 @@
+kind: ekbf_rig
+#set plant.inertia=INF
+#set pid.kp=
