@@ -13,7 +13,10 @@
 // Stribeck exponent. Linear units (m, N) work the same way.
 //
 // Steady sliding at constant v gives F = sgn(v) g(v) + σ2 v, and |z| <= max g / σ0 holds for all
-// time once it holds initially (the bristle bound).
+// time once it holds initially (the bristle bound). The bristle map v -> z is dissipative with
+// storage z²/2 (Canudas de Wit et al. 1995, Property 2): z dz/dt = z v − σ0 |v| z² / g <= z v, so
+// over any interval (z(T)² − z(0)²)/2 <= ∫ z v dt; steady sliding never supplies energy,
+// F_ss(v) v >= 0. (The force F v itself is passive only for σ1 small enough; not claimed here.)
 //
 // λ → 0 makes g → 0 and the bristle rate σ0|v|/g unbounded. The derivative (used by RK4 and
 // CVODE) divides by max(g, g_floor), g_floor = strength_floor · max(Ts, Tc) (default 1e-9), a
