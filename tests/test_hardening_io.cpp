@@ -14,6 +14,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <filesystem>
@@ -356,6 +357,40 @@ TEST(HardeningIo, ManifestNamesTheRunsFiles) {
   } else {
     ADD_FAILURE() << "pid.kp=1e15 was expected to diverge: " << r.status << "\n" << r.err;
   }
+  fs::remove_all(dir);
+}
+
+// A run that diverges (issue 10: LuGre σ0 = 1e308 makes the friction force -inf within 20 ms)
+// exits 1 with the time, signal and value on stderr, prints no metrics, and writes nothing that
+// claims success: summary.json says ok: false with the message and time, the trace holds the rows
+// before the divergence and no nan/inf, no figures, and the manifest names only the files written.
+TEST(HardeningIo, DivergedRunExitsOneAndClaimsNoSuccess) {
+  const fs::path dir = scratch("diverged");
+  const auto r = cli({{"run", "ekbf_rig", "--set", "loop.duration=0.5", "--set", "plant.friction.lugre.sigma0=1e308",
+                       "--out", "o"}, dir});
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.err.find("error: run failed: diverged at t = "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("friction_force = -inf"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("nan"), std::string::npos) << r.err;
+  EXPECT_EQ(r.out.find("rms_error_rad"), std::string::npos) << "metrics printed for a failed run:\n" << r.out;
+  const auto summary = nlohmann::json::parse(slurp(dir / "o/summary.json"));
+  EXPECT_FALSE(summary["ok"].get<bool>());
+  EXPECT_NE(summary["message"].get<std::string>().find("diverged at t = "), std::string::npos);
+  const double t_fail = summary["failure_time_s"].get<double>();
+  EXPECT_GT(t_fail, 0.0);
+  EXPECT_LT(t_fail, 0.5);
+  const std::string trace = slurp(dir / "o/trace.csv");
+  EXPECT_GT(std::count(trace.begin(), trace.end(), '\n'), 2) << "the rows before the divergence are kept";
+  for (const char* bad : {"nan", "inf", "NaN", "Inf"}) EXPECT_EQ(trace.find(bad), std::string::npos) << bad;
+  EXPECT_EQ(slurp(dir / "o/summary.json").find("NaN"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir / "o/signals.png"));
+  EXPECT_FALSE(fs::exists(dir / "o/signals.svg"));
+  std::vector<std::string> names;
+  const auto manifest = nlohmann::json::parse(slurp(dir / "o/manifest.json"));
+  for (const auto& f : manifest["files"]) names.push_back(f["name"]);
+  EXPECT_EQ(names, (std::vector<std::string>{"trace.csv", "summary.json"}));
+  EXPECT_TRUE(strays(dir / "o", {"trace.csv", "summary.json", "manifest.json", ".frictionlab.lock"}).empty());
+  EXPECT_TRUE(temporaries(dir).empty());
   fs::remove_all(dir);
 }
 

@@ -65,7 +65,8 @@ int run_scenario(const RunArgs& a) {
     }
   }
   write_manifest(out, written, command_line(a));  // last: names the files this run wrote
-  for (const auto& e : o.metrics.entries()) std::cout << fmt::format("{:<32} {}\n", e.metric.name, e.value);
+  if (o.run.ok)  // a failed run's partial metrics are in summary.json beside ok: false, not on stdout
+    for (const auto& e : o.metrics.entries()) std::cout << fmt::format("{:<32} {}\n", e.metric.name, e.value);
   std::cout << "wrote " << (out / "trace.csv").string() << ", " << (out / "summary.json").string() << "\n";
   if (!o.run.ok) {
     std::cerr << "error: run failed: " << o.run.message << "\n";
