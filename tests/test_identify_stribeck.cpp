@@ -243,3 +243,51 @@ TEST(StribeckFit, BiasedSlowPointsAreNotAStribeckEffect) {
   std::printf("biased slow points: identifiable %d, z %.3g; %s\n", r.stribeck_identifiable, r.z_stribeck, r.note.c_str());
   EXPECT_FALSE(r.stribeck_identifiable) << r.note;
 }
+
+// The Eq. 4 fit's residual weighting (identify::ResidualWeighting). On a wide force range (30
+// speeds from 0.1 mm/s to 1 m/s with β3 = 200 N s/m: about 1.3 N at the slowest, 200 N at the fastest) with
+// noise proportional to the force (2 % of f, as from a force sensor's relative accuracy), absolute
+// residuals let the fast points decide and lose the Coulomb and static levels; relative residuals
+// weigh every point by its relative error and recover them. Noiseless data fit exactly either way.
+TEST(StribeckFit, RelativeResidualsRecoverTheLevelsOfAWideForceRange) {
+  identify::FitOptions rel;
+  rel.residuals = identify::ResidualWeighting::kRelative;
+  {
+    std::vector<double> v, f;
+    synthetic(stribeck_truth(), 0.0, v, f);
+    const auto r = identify::fit_stribeck(v, f, rel);
+    ASSERT_TRUE(r.stribeck_identifiable) << r.note;
+    expect_near_rel(r.set.beta1, 1.2, 1e-6, "beta1");
+    expect_near_rel(r.set.beta2, 1.7, 1e-6, "beta2");
+    expect_near_rel(r.set.beta3, 200.0, 1e-6, "beta3");
+    EXPECT_NE(r.note.find("relative residuals"), std::string::npos) << r.note;
+  }
+  double fmin = 1e300, fmax = 0;
+  double err_abs = 0, err_rel = 0, err2_abs = 0, err2_rel = 0;
+  const int trials = 6;
+  for (int k = 0; k < trials; ++k) {
+    std::vector<double> v, f;
+    std::mt19937_64 rng(300 + k);
+    std::normal_distribution<double> n(0.0, 0.02);
+    for (int i = 0; i < 30; ++i)
+      for (double sign : {1.0, -1.0}) {
+        const double sp = 1e-4 * std::pow(10.0, 4.0 * i / 29.0);
+        const double clean = friction::force(stribeck_truth(), sign * sp);
+        v.push_back(sign * sp);
+        f.push_back(clean * (1.0 + n(rng)));
+        fmin = std::min(fmin, std::fabs(clean));
+        fmax = std::max(fmax, std::fabs(clean));
+      }
+    const auto a = identify::fit_stribeck(v, f, {});
+    const auto r = identify::fit_stribeck(v, f, rel);
+    err_abs += std::fabs(a.set.beta1 - 1.2) / trials;
+    err_rel += std::fabs(r.set.beta1 - 1.2) / trials;
+    err2_abs += std::fabs(a.set.beta2 - 1.7) / trials;
+    err2_rel += std::fabs(r.set.beta2 - 1.7) / trials;
+  }
+  std::printf("forces %.3g .. %.3g N; mean |beta1 error| absolute %.3g N, relative %.3g N; |beta2 error| %.3g, %.3g N\n",
+              fmin, fmax, err_abs, err_rel, err2_abs, err2_rel);
+  ASSERT_GT(fmax / fmin, 20.0) << "the data must span a wide force range for this test";
+  EXPECT_LT(err_rel, 0.5 * err_abs);
+  EXPECT_LT(err2_rel, 0.5 * err2_abs);
+}

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <map>
 #include <string>
 
 #include <fmt/format.h>
@@ -77,6 +78,11 @@ Command add_identify(CLI::App& app) {
   ident->add_option("--force-scale", a->columns.force_scale, "factor from the file's force (or current) unit to N (A)")
       ->capture_default_str();
   ident->add_flag("--directional", a->fit.directional, "fit each direction separately");
+  ident->add_option("--residuals", a->fit.residuals,
+                    "absolute: every point counts in N; relative: by its relative error (wide force ranges)")
+      ->transform(CLI::CheckedTransformer(std::map<std::string, identify::ResidualWeighting>{
+          {"absolute", identify::ResidualWeighting::kAbsolute}, {"relative", identify::ResidualWeighting::kRelative}}))
+      ->default_str("absolute");
   ident->add_option("--identifiability-z", a->fit.identifiability_z,
                     "|beta2 - beta1| / sd needed to report gamma and v_o")
       ->capture_default_str();

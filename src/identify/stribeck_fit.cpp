@@ -27,15 +27,16 @@ friction::StribeckSet to_set(const double* p) {
 }
 
 struct Residual {
-  double v, f;
+  double v, f, w;  // w: the point's weight (1, or 1 / max(|f|, f_floor) for relative residuals)
   bool operator()(const double* const p, double* r) const {
-    r[0] = friction::force(to_set(p), v) - f;
+    r[0] = w * (friction::force(to_set(p), v) - f);
     return true;
   }
 };
 
 struct Points {
   std::vector<double> v, f;
+  std::vector<double> w;  // weights, set once the points are final (after binning and scaling)
 };
 
 Points usable(std::span<const double> v, std::span<const double> f, std::string_view source) {
@@ -63,9 +64,10 @@ FitResult fit_reduced(const Points& pts) {
   Eigen::MatrixXd X(n, 2);
   Eigen::VectorXd y(n);
   for (Eigen::Index i = 0; i < n; ++i) {
-    X(i, 0) = pts.v[static_cast<std::size_t>(i)] > 0 ? 1.0 : -1.0;
-    X(i, 1) = pts.v[static_cast<std::size_t>(i)];
-    y(i) = pts.f[static_cast<std::size_t>(i)];
+    const double w = pts.w[static_cast<std::size_t>(i)];
+    X(i, 0) = w * (pts.v[static_cast<std::size_t>(i)] > 0 ? 1.0 : -1.0);
+    X(i, 1) = w * pts.v[static_cast<std::size_t>(i)];
+    y(i) = w * pts.f[static_cast<std::size_t>(i)];
   }
   const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(X);
   const Eigen::Vector2d b = qr.solve(y);
@@ -94,7 +96,7 @@ FullFit solve_full(const Points& pts, std::array<double, 5> start) {
   ceres::Problem problem;
   double* p = start.data();
   for (std::size_t i = 0; i < pts.v.size(); ++i) {
-    auto* cost = new ceres::NumericDiffCostFunction<Residual, ceres::CENTRAL, 1, 5>(new Residual{pts.v[i], pts.f[i]});
+    auto* cost = new ceres::NumericDiffCostFunction<Residual, ceres::CENTRAL, 1, 5>(new Residual{pts.v[i], pts.f[i], pts.w[i]});
     problem.AddResidualBlock(cost, nullptr, p);
   }
   double vmin = std::numeric_limits<double>::infinity(), vmax = 0.0;
@@ -129,7 +131,8 @@ Eigen::Matrix<double, 5, 5> covariance_at(const Points& pts, const std::array<do
   Eigen::MatrixXd J(n, 5);
   Eigen::VectorXd r(n);
   for (Eigen::Index i = 0; i < n; ++i) {
-    const Residual res{pts.v[static_cast<std::size_t>(i)], pts.f[static_cast<std::size_t>(i)]};
+    const Residual res{pts.v[static_cast<std::size_t>(i)], pts.f[static_cast<std::size_t>(i)],
+                       pts.w[static_cast<std::size_t>(i)]};
     res(p.data(), &r(i));
     for (int j = 0; j < 5; ++j) {
       std::array<double, 5> a = p, b = p;
@@ -179,6 +182,7 @@ FitResult fit_unit(const Points& pts, const FitOptions& options, double sv, doub
     if (std::fabs(pts.v[i]) >= median) {
       fast.v.push_back(pts.v[i]);
       fast.f.push_back(pts.f[i]);
+      fast.w.push_back(pts.w[i]);
     }
   const FitResult base = fast.v.size() >= 3 ? fit_reduced(fast) : reduced;
   double slow_level = 0.0;
@@ -302,7 +306,15 @@ FitResult fit_stribeck(std::span<const double> velocity, std::span<const double>
   const double sv = vmax, sf = fmax > 0.0 ? fmax : 1.0;
   for (auto& v : pts.v) v /= sv;
   for (auto& f : pts.f) f /= sf;
+  pts.w.assign(pts.v.size(), 1.0);
+  if (options.residuals == ResidualWeighting::kRelative)
+    for (std::size_t i = 0; i < pts.f.size(); ++i) pts.w[i] = 1.0 / std::max(std::fabs(pts.f[i]), 1e-3);  // |f| <= 1 here
   FitResult r = fit_unit(pts, options, sv, sf);
+  {  // residual_rms: the absolute residuals [scaled N], whatever the weighting
+    double ss = 0.0;
+    for (std::size_t i = 0; i < pts.v.size(); ++i) ss += std::pow(friction::force(r.set, pts.v[i]) - pts.f[i], 2);
+    r.residual_rms = std::sqrt(ss / static_cast<double>(pts.v.size()));
+  }
   const std::array<double, 5> scale{sf, sf, sf / sv, 1.0, sv};
   r.set = {r.set.beta1 * sf, r.set.beta2 * sf, r.set.beta3 * sf / sv, r.set.gamma, r.set.v_o * sv};
   for (std::size_t i = 0; i < 5; ++i) {
@@ -311,7 +323,7 @@ FitResult fit_stribeck(std::span<const double> velocity, std::span<const double>
       r.covariance(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) *= scale[i] * scale[j];
   }
   r.residual_rms *= sf;
-  r.note = binning + r.note;
+  r.note = binning + (options.residuals == ResidualWeighting::kRelative ? "relative residuals; " : "") + r.note;
   const bool finite = std::isfinite(r.set.beta1) && std::isfinite(r.set.beta3) && std::isfinite(r.std_error[0]) &&
                       std::isfinite(r.std_error[2]) && std::isfinite(r.residual_rms) &&
                       (!r.stribeck_identifiable || (std::isfinite(r.set.beta2) && std::isfinite(r.set.gamma) &&

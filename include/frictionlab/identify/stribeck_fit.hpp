@@ -22,11 +22,36 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 
 #include <Eigen/Core>
 
 #include "frictionlab/core/fields.hpp"
 #include "frictionlab/friction/stribeck.hpp"
+
+namespace frictionlab::identify {
+
+// What the least squares minimise (FitOptions::residuals):
+//   absolute  Σ (f(v_i) − f_i)²                       every point counts in N (the default, today's fit):
+//                                                     right when the force noise has one level
+//   relative  Σ ((f(v_i) − f_i) / max(|f_i|, f_floor))²  every point counts by its relative error: right
+//                                                     when the noise grows with the force, and it keeps a
+//                                                     wide force range's small forces (the Stribeck
+//                                                     region under a large viscous term) from being
+//                                                     swamped by the fast points
+// f_floor = 1e-3 max |f_i| keeps near-zero forces from getting unbounded weight. The covariance
+// follows the same weighting (s² from the weighted residuals); residual_rms is always the RMS of
+// the absolute residuals [N].
+enum class ResidualWeighting { kAbsolute, kRelative };
+
+}  // namespace frictionlab::identify
+
+template <>
+struct frictionlab::EnumNames<frictionlab::identify::ResidualWeighting> {
+  using W = frictionlab::identify::ResidualWeighting;
+  static constexpr std::array<std::pair<W, std::string_view>, 2> values{{{W::kAbsolute, "absolute"},
+                                                                         {W::kRelative, "relative"}}};
+};
 
 namespace frictionlab::identify {
 
@@ -36,6 +61,7 @@ struct FitOptions {
   bool directional = false;         // fit v > 0 and v < 0 separately
   double max_condition = 1e12;      // of the scaled JᵀJ
   int max_points = 5000;            // more points are binned (equal-count bins of consecutive speeds)
+  ResidualWeighting residuals = ResidualWeighting::kAbsolute;  // see ResidualWeighting
 
   template <class Self, class V>
   static void fields(Self& s, V& v) {
@@ -44,6 +70,7 @@ struct FitOptions {
     v("directional", s.directional, "fit each direction separately");
     v("max_condition", s.max_condition, Range::positive(), "-", "largest condition number of the scaled J^T J");
     v("max_points", s.max_points, Range::closed(100, 1e9), "-", "points fitted one by one; more are binned");
+    v("residuals", s.residuals, "absolute | relative residuals in the least squares");
   }
 };
 
