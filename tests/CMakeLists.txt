@@ -3,7 +3,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # One executable per test file keeps rebuilds small; all share the allocation guard.
-add_library(frictionlab_test_support STATIC support/alloc_guard.cpp support/main.cpp)
+add_library(frictionlab_test_support STATIC support/alloc_guard.cpp support/main.cpp support/process.cpp)
 target_include_directories(frictionlab_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(frictionlab_test_support PUBLIC frictionlab::frictionlab frictionlab_studies GTest::gtest)
 

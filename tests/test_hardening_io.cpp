@@ -29,73 +29,34 @@
 
 #include "frictionlab/io/files.hpp"
 #include "frictionlab/report/plot.hpp"
+#include "support/process.hpp"
 
 namespace fs = std::filesystem;
 using namespace frictionlab;
 
 namespace {
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using test_support::Child;
+using test_support::finish;
+using test_support::Result;
+using test_support::slurp;
 
-struct Spawn {
+// The command line with `args`, started in `cwd` (where a "touch PWNED" would land; stdout.txt
+// and stderr.txt go there), with an optional fake-program folder first in PATH and a file-size limit.
+struct Cli {
   std::vector<std::string> args;
-  fs::path cwd;                      // the child's working folder (where a "touch PWNED" would land)
-  std::string path_prefix;           // prepended to PATH (a fake gnuplot)
-  long file_size_limit = -1;         // RLIMIT_FSIZE in bytes: a full disk, portably
+  fs::path cwd;
+  std::string path_prefix;
+  long file_size_limit = -1;
 };
 
-struct Child {
-  pid_t pid = -1;
-  fs::path dir;
-};
-
-Child start(const Spawn& s) {
-  Child c;
-  c.dir = s.cwd;
-  const std::string out = (s.cwd / "stdout.txt").string(), err = (s.cwd / "stderr.txt").string();
+Child start(const Cli& c) {
   std::vector<std::string> argv{FRICTIONLAB_CLI};
-  argv.insert(argv.end(), s.args.begin(), s.args.end());
-  std::vector<char*> a;
-  for (auto& x : argv) a.push_back(x.data());
-  a.push_back(nullptr);
-  std::string path = s.path_prefix.empty() ? std::string(::getenv("PATH")) : s.path_prefix + ":" + ::getenv("PATH");
-  c.pid = ::fork();
-  if (c.pid == 0) {
-    if (::chdir(s.cwd.c_str()) != 0) ::_exit(120);
-    const int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (o < 0 || e < 0) ::_exit(121);
-    ::dup2(o, 1);
-    ::dup2(e, 2);
-    ::setenv("PATH", path.c_str(), 1);
-    if (s.file_size_limit >= 0) {
-      std::signal(SIGXFSZ, SIG_IGN);  // writes past the limit fail with EFBIG instead
-      const rlimit rl{static_cast<rlim_t>(s.file_size_limit), static_cast<rlim_t>(s.file_size_limit)};
-      ::setrlimit(RLIMIT_FSIZE, &rl);
-    }
-    ::execv(a[0], a.data());
-    ::_exit(122);
-  }
-  return c;
+  argv.insert(argv.end(), c.args.begin(), c.args.end());
+  return test_support::start({argv, c.cwd, c.path_prefix, c.file_size_limit});
 }
 
-struct Result {
-  int status;
-  std::string out, err;
-};
-
-Result finish(const Child& c) {
-  int st = 0;
-  ::waitpid(c.pid, &st, 0);
-  return {WIFEXITED(st) ? WEXITSTATUS(st) : 1000 + WTERMSIG(st), slurp(c.dir / "stdout.txt"), slurp(c.dir / "stderr.txt")};
-}
-
-Result cli(const Spawn& s) { return finish(start(s)); }
+Result cli(const Cli& c) { return finish(start(c)); }
 
 fs::path scratch(const std::string& name) {
   const fs::path p = fs::temp_directory_path() / ("frictionlab_hardening_" + name + "_" + std::to_string(::getpid()));

@@ -5,7 +5,6 @@
 
 #include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -22,52 +21,32 @@
 #include "frictionlab/core/error.hpp"
 #include "frictionlab/sweep/spec.hpp"
 #include "studies/builtin.hpp"
+#include "support/process.hpp"
 
-extern char** environ;
 
 namespace fs = std::filesystem;
+namespace test_support = frictionlab::test_support;
 
 namespace {
 
-struct Result {
-  int status;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using test_support::Result;
+using test_support::slurp;
+using test_support::wait_status;
 
 // Starts a program from an argument vector (no shell), stdout and stderr to files.
 pid_t spawn(const std::vector<std::string>& argv, const fs::path& out, const fs::path& err) {
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  std::vector<char*> args;
-  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  pid_t pid = -1;
-  const int rc = posix_spawnp(&pid, args[0], &fa, nullptr, args.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  EXPECT_EQ(rc, 0) << "cannot start " << argv[0];
-  return pid;
+  test_support::Spawn s;
+  s.argv = argv;
+  s.out = out;
+  s.err = err;
+  return test_support::start(s).pid;
 }
 
-int wait_status(pid_t pid) {
-  int st = 0;
-  waitpid(pid, &st, 0);
-  return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-}
-
-Result run(std::vector<std::string> argv, const fs::path& dir) {
+// The program's stdout and stderr in dir (created).
+Result run(const std::vector<std::string>& argv, const fs::path& dir) {
   fs::create_directories(dir);
-  const pid_t pid = spawn(argv, dir / "stdout.txt", dir / "stderr.txt");
-  const int st = wait_status(pid);
-  return {st, slurp(dir / "stdout.txt"), slurp(dir / "stderr.txt")};
+  return test_support::finish(test_support::Child{spawn(argv, dir / "stdout.txt", dir / "stderr.txt"), dir / "stdout.txt",
+                                                  dir / "stderr.txt"});
 }
 
 Result cli(std::vector<std::string> args, const fs::path& dir) {
@@ -283,10 +262,11 @@ TEST(Sweep, KilledMidRunThenResumedLosesAndDuplicatesNothing) {
     const std::string before = status_of(db, dir);
     EXPECT_NE(before.find("integrity  ok"), std::string::npos) << before;
     if (sig == SIGTERM) {
+      // It stops cleanly and exits 143 (the shell's code for SIGTERM); SIGKILL kills it.
       EXPECT_EQ(st, 128 + SIGTERM) << slurp(dir / "e.txt");
       EXPECT_NE(slurp(dir / "e.txt").find("stopped by signal 15"), std::string::npos) << slurp(dir / "e.txt");
     } else {
-      EXPECT_EQ(st, 128 + SIGKILL);
+      EXPECT_EQ(st, test_support::kSignalled + SIGKILL);
     }
     EXPECT_EQ(before.find("to do      0\n"), std::string::npos) << "killed too late to test resume: " << before;
     r = cli({"sweep", spec.string(), "--db", db.string(), "--jobs", "2"}, dir / "resume");

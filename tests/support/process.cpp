@@ -1,0 +1,92 @@
+// SPDX-License-Identifier: MIT
+#include "support/process.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fcntl.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+extern char** environ;
+
+namespace frictionlab::test_support {
+
+namespace fs = std::filesystem;
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+Child start(const Spawn& s) {
+  Child c;
+  if (s.argv.empty()) {
+    ADD_FAILURE() << "no program to start";
+    return c;
+  }
+  c.out = s.out.empty() ? s.cwd / "stdout.txt" : s.out;
+  c.err = s.err.empty() ? s.cwd / "stderr.txt" : s.err;
+  // Everything the child needs is built before fork (after it, only async-signal-safe calls).
+  std::vector<std::string> args = s.argv;
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  std::vector<std::string> env;
+  const char* path = std::getenv("PATH");
+  for (char** e = environ; *e; ++e)
+    if (std::string(*e).rfind("PATH=", 0) != 0) env.emplace_back(*e);
+  env.push_back("PATH=" + (s.path_prefix.empty() ? std::string() : s.path_prefix + ":") + (path ? path : "/usr/bin:/bin"));
+  std::vector<char*> envp;
+  for (auto& e : env) envp.push_back(e.data());
+  envp.push_back(nullptr);
+  const std::string out = c.out.string(), err = c.err.string(), cwd = s.cwd.string();
+  const bool search = args[0].find('/') == std::string::npos;
+  c.pid = ::fork();
+  if (c.pid == 0) {
+    if (!cwd.empty() && ::chdir(cwd.c_str()) != 0) ::_exit(120);
+    const int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (o < 0 || e < 0) ::_exit(121);
+    ::dup2(o, 1);
+    ::dup2(e, 2);
+    if (s.file_size_limit >= 0) {
+      std::signal(SIGXFSZ, SIG_IGN);  // writes past the limit fail with EFBIG instead
+      const rlimit rl{static_cast<rlim_t>(s.file_size_limit), static_cast<rlim_t>(s.file_size_limit)};
+      ::setrlimit(RLIMIT_FSIZE, &rl);
+    }
+    if (search)
+      ::execvpe(argv[0], argv.data(), envp.data());
+    else
+      ::execve(argv[0], argv.data(), envp.data());
+    ::_exit(122);
+  }
+  EXPECT_GT(c.pid, 0) << "cannot start " << args[0];
+  return c;
+}
+
+int wait_status(pid_t pid) {
+  int st = 0;
+  if (::waitpid(pid, &st, 0) != pid) return -1;
+  return WIFEXITED(st) ? WEXITSTATUS(st) : kSignalled + WTERMSIG(st);
+}
+
+Result finish(const Child& c) {
+  Result r;
+  if (c.pid <= 0) return r;
+  r.status = wait_status(c.pid);
+  r.out = slurp(c.out);
+  r.err = slurp(c.err);
+  return r;
+}
+
+Result run(const Spawn& s) { return finish(start(s)); }
+
+}  // namespace frictionlab::test_support

@@ -1,0 +1,47 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// Running programs from the tests: always from an argument vector (fork + execve, never a shell),
+// so hostile paths and values reach the program byte for byte. stdout and stderr go to files.
+#include <sys/types.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace frictionlab::test_support {
+
+// A file's bytes ("" when it cannot be read).
+std::string slurp(const std::filesystem::path& p);
+
+// How a child ended: its exit code, or kSignalled + the signal that killed it (so that "exit 130"
+// and "killed by SIGINT" stay apart).
+inline constexpr int kSignalled = 1000;
+
+struct Spawn {
+  std::vector<std::string> argv;  // argv[0]: a path, or a name looked up in PATH
+  std::filesystem::path cwd;      // the child's working folder (empty: ours)
+  std::string path_prefix;        // prepended to the child's PATH (a fake program)
+  long file_size_limit = -1;      // RLIMIT_FSIZE in bytes (a full disk); -1: none
+  std::filesystem::path out, err; // where stdout and stderr go (empty: cwd/stdout.txt, cwd/stderr.txt)
+};
+
+struct Result {
+  int status = -1;
+  std::string out, err;
+};
+
+struct Child {
+  pid_t pid = -1;
+  std::filesystem::path out, err;
+};
+
+// Starts the program (the test fails when it cannot); the environment is ours at this moment.
+Child start(const Spawn& s);
+// Waits for the child: exit code or kSignalled + signal.
+int wait_status(pid_t pid);
+// Waits and reads what the child wrote.
+Result finish(const Child& c);
+// start + finish.
+Result run(const Spawn& s);
+
+}  // namespace frictionlab::test_support
