@@ -15,37 +15,32 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "frictionlab/identify/experiment_design.hpp"
 #include "support/presliding_sets.hpp"
+#include "support/process.hpp"
 
 namespace fs = std::filesystem;
 using namespace frictionlab;
 
 namespace {
 
-struct Result {
-  int status;
-  std::string out, err;
-};
+using test_support::Result;
+using test_support::slurp;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-// Paths are ours (a scratch folder under the temporary directory), quoted for the shell.
-Result cli(const std::string& args, const fs::path& dir) {
+// The command line with args, from an argument vector (no shell); stdout and stderr in dir.
+Result cli(std::vector<std::string> args, const fs::path& dir) {
   fs::create_directories(dir);
-  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-  const std::string cmd = std::string(FRICTIONLAB_CLI) + " " + args + " > '" + out.string() + "' 2> '" + err.string() + "'";
-  const int rc = std::system(cmd.c_str());
-  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, slurp(out), slurp(err)};
+  args.insert(args.begin(), FRICTIONLAB_CLI);
+  test_support::Spawn s;
+  s.argv = std::move(args);
+  s.out = dir / "stdout.txt";
+  s.err = dir / "stderr.txt";
+  return test_support::run(s);
 }
 
 fs::path scratch(const std::string& name) {
@@ -88,7 +83,7 @@ identify::MeasurementNoise lab() {
   return n;
 }
 
-const char* kLabSensor = " --encoder-resolution 5e-9 --force-noise 2e-3";
+const std::vector<std::string> kLabSensor{"--encoder-resolution", "5e-9", "--force-noise", "2e-3"};
 
 }  // namespace
 
@@ -111,14 +106,16 @@ TEST(CliPresliding, IdentifyFitsASimulatedLogWithinItsReportedErrors) {
         o << fmt::format("{:.17g},{:.17g}\n", sgn * v, sgn * f + 1e-3 * (uniform() - 0.5));
       }
   }
-  auto s = cli("identify " + (dir / "sweep.csv").string() + " --velocity v --force F --yaml " +
-                   (dir / "static.yaml").string(),
+  auto s = cli({"identify", (dir / "sweep.csv").string(), "--velocity", "v", "--force", "F", "--yaml",
+                (dir / "static.yaml").string()},
                dir);
   ASSERT_EQ(s.status, 0) << s.err;
   ASSERT_NE(slurp(dir / "static.yaml").find("model: stribeck"), std::string::npos);
-  const auto r = cli("identify presliding " + (dir / "log.csv").string() + " --time t --position x --force f --friction " +
-                         (dir / "static.yaml").string() + kLabSensor + " --fit lugre --out " + (dir / "o").string(),
-                     dir);
+  std::vector<std::string> args{"identify", "presliding", (dir / "log.csv").string(), "--time", "t", "--position", "x",
+                                 "--force", "f", "--friction", (dir / "static.yaml").string()};
+  args.insert(args.end(), kLabSensor.begin(), kLabSensor.end());
+  args.insert(args.end(), {"--fit", "lugre", "--out", (dir / "o").string()});
+  const auto r = cli(args, dir);
   ASSERT_EQ(r.status, 0) << r.err << r.out;
   std::printf("%s", r.out.c_str());
   EXPECT_NE(r.out.find("verdict sigma0   identifiable from this log"), std::string::npos) << r.out;
@@ -173,10 +170,11 @@ TEST(CliPresliding, GmsStiffnessesFromAGmsFrictionFile) {
       y << fmt::format("    block{}: {{stiffness: {:.17g}, weight: {:.17g}}}\n", i + 1, 2.0 * b.stiffness, b.weight);
     }
   }
-  const auto r = cli("identify presliding " + (dir / "log.csv").string() + " --force f --friction " +
-                         (dir / "gms.yaml").string() + " --encoder-resolution 1e-9 --force-noise 2e-3 --fit gms --out " +
-                         (dir / "o").string() + (std::getenv("FRICTIONLAB_SANITIZED") ? " --no-profiles" : ""),
-                     dir);
+  std::vector<std::string> args{"identify", "presliding", (dir / "log.csv").string(), "--force", "f", "--friction",
+                                 (dir / "gms.yaml").string(), "--encoder-resolution", "1e-9", "--force-noise", "2e-3",
+                                 "--fit", "gms", "--out", (dir / "o").string()};
+  if (std::getenv("FRICTIONLAB_SANITIZED")) args.push_back("--no-profiles");
+  const auto r = cli(args, dir);
   ASSERT_EQ(r.status, 0) << r.err;
   std::printf("%s", r.out.c_str());
   const auto j = nlohmann::json::parse(slurp(dir / "o" / "presliding_fit.json"));
@@ -203,8 +201,8 @@ TEST(CliPresliding, AnUninformativeLogIsReportedNotIdentifiableWithTheReason) {
   coarse.force_noise = 5e-3;
   write_log(dir / "log.csv", 3e-6, 0.2, 200.0, coarse, 7);
   write_static_curve(dir / "static.yaml");
-  const auto r = cli("identify presliding " + (dir / "log.csv").string() + " --force f --friction " +
-                         (dir / "static.yaml").string() + " --encoder-resolution 1e-6 --force-noise 5e-3 --fit lugre",
+  const auto r = cli({"identify", "presliding", (dir / "log.csv").string(), "--force", "f", "--friction",
+                      (dir / "static.yaml").string(), "--encoder-resolution", "1e-6", "--force-noise", "5e-3", "--fit", "lugre"},
                      dir);
   ASSERT_EQ(r.status, 0) << r.err;
   std::printf("%s", r.out.c_str());
@@ -244,8 +242,8 @@ TEST(CliPresliding, BadLogsExitTwoWithFileLineAndReason) {
   };
   for (const auto& c : cases) {
     const fs::path out = dir / (std::string("out_") + c.file);
-    const auto r = cli("identify presliding " + d + c.file + " --force f --friction " + (dir / "static.yaml").string() +
-                           " --out " + out.string(),
+    const auto r = cli({"identify", "presliding", d + c.file, "--force", "f", "--friction", (dir / "static.yaml").string(),
+                        "--out", out.string()},
                        dir);
     EXPECT_EQ(r.status, 2) << c.file << ": " << r.err;
     EXPECT_NE(r.err.find(c.where), std::string::npos) << c.file << ": " << r.err;
@@ -253,11 +251,11 @@ TEST(CliPresliding, BadLogsExitTwoWithFileLineAndReason) {
     EXPECT_FALSE(fs::exists(out)) << c.file;
   }
   // Without the static curve, or with a friction file it cannot use: exit 2 naming what is missing.
-  auto r = cli("identify presliding " + d + "few.csv --force f", dir);
+  auto r = cli({"identify", "presliding", d + "few.csv", "--force", "f"}, dir);
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("--friction FILE.yaml"), std::string::npos) << r.err;
   std::ofstream(dir / "dahl.yaml") << "friction:\n  model: dahl\n";
-  r = cli("identify presliding " + d + "few.csv --force f --friction " + d + "dahl.yaml", dir);
+  r = cli({"identify", "presliding", d + "few.csv", "--force", "f", "--friction", d + "dahl.yaml"}, dir);
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find(d + "dahl.yaml:2: friction.model must be stribeck, lugre or gms"), std::string::npos) << r.err;
   fs::remove_all(dir);
@@ -277,7 +275,7 @@ TEST(CliPresliding, DesignExperimentRanksCandidatesAndNamesBadKeys) {
                                       "cycles: 2, sample_rate_Hz: 200}\n"
                                       "  - {name: fast, kind: presliding_sine, amplitude: 1.2e-5, frequency_Hz: 20, "
                                       "cycles: 4, sample_rate_Hz: 5000}\n";
-  auto r = cli("design-experiment " + (dir / "spec.yaml").string() + " --out " + (dir / "o").string(), dir);
+  auto r = cli({"design-experiment", (dir / "spec.yaml").string(), "--out", (dir / "o").string()}, dir);
   ASSERT_EQ(r.status, 0) << r.err;
   std::printf("%s", r.out.c_str());
   EXPECT_NE(r.out.find("#1 fast: determines every dynamic parameter"), std::string::npos) << r.out;
@@ -309,7 +307,7 @@ TEST(CliPresliding, DesignExperimentRanksCandidatesAndNamesBadKeys) {
   for (const auto& b : bad) {
     std::ofstream(dir / b.name) << b.text;
     const fs::path out = dir / (std::string("out_") + b.name);
-    r = cli("design-experiment " + d + b.name + " --out " + out.string(), dir);
+    r = cli({"design-experiment", d + b.name, "--out", out.string()}, dir);
     EXPECT_EQ(r.status, 2) << b.name << ": " << r.err;
     EXPECT_NE(r.err.find(b.message), std::string::npos) << b.name << ": " << r.err;
     EXPECT_FALSE(fs::exists(out)) << b.name;

@@ -19,21 +19,13 @@
 
 #include "frictionlab/core/error.hpp"
 #include "frictionlab/scenario/scenario.hpp"
+#include "support/property_cases.hpp"
 
 using namespace frictionlab;
 
 namespace {
 
-unsigned long env_or(const char* name, unsigned long fallback) {
-  const char* v = std::getenv(name);
-  if (!v || !*v) return fallback;
-  return std::strtoul(v, nullptr, 10);
-}
-
-unsigned long cases() {
-  const bool sanitized = std::getenv("FRICTIONLAB_SANITIZED") && std::string(std::getenv("FRICTIONLAB_SANITIZED")) == "1";
-  return env_or("FRICTIONLAB_PROPERTY_CASES", sanitized ? 1 : 3);
-}
+unsigned long cases() { return test_support::property_cases(); }
 
 class Draw {
  public:
@@ -96,7 +88,7 @@ class Property : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(Property, FiniteOrReportedDivergenceAndDeterministic) {
   const std::string kind = GetParam();
-  Draw d(env_or("FRICTIONLAB_PROPERTY_SEED", 1) * 0x9E3779B97F4A7C15ull + std::hash<std::string>{}(kind));
+  Draw d(test_support::property_seed() * 0x9E3779B97F4A7C15ull + std::hash<std::string>{}(kind));
   const unsigned long n = cases();
   unsigned long diverged = 0;
   for (unsigned long i = 0; i < n; ++i) {

@@ -28,26 +28,18 @@
 #include "frictionlab/plant/fixed_step.hpp"
 #include "frictionlab/plant/inertia.hpp"
 #include "frictionlab/scenario/scenario.hpp"
+#include "support/property_cases.hpp"
 #include "frictionlab/study/pool.hpp"
 
 using namespace frictionlab;
 
 namespace {
 
-unsigned long env_or(const char* name, unsigned long fallback) {
-  const char* v = std::getenv(name);
-  if (!v || !*v) return fallback;
-  return std::strtoul(v, nullptr, 10);
-}
-
-unsigned long cases() {
-  const char* s = std::getenv("FRICTIONLAB_SANITIZED");
-  return env_or("FRICTIONLAB_PROPERTY_CASES", s && std::string(s) == "1" ? 1 : 3);
-}
+unsigned long cases() { return test_support::property_cases(); }
 
 class Draw {
  public:
-  explicit Draw(std::uint64_t salt) : rng_(env_or("FRICTIONLAB_PROPERTY_SEED", 1) * 0x9E3779B97F4A7C15ull + salt) {}
+  explicit Draw(std::uint64_t salt) : rng_(test_support::property_seed() * 0x9E3779B97F4A7C15ull + salt) {}
   double uniform(double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng_); }
   double log_uniform(double lo, double hi) { return std::exp(uniform(std::log(lo), std::log(hi))); }
   bool coin() { return uniform(0, 1) < 0.5; }
