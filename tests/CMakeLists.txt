@@ -103,15 +103,20 @@ if(FRICTIONLAB_CLANGXX)
   # clang with libFuzzer's instrumentation, ASan and UBSan (tests/fuzz/clang.sh), linked against the
   # ordinary build of the rest; not in a sanitized build, whose libraries carry GCC's sanitizers.
   if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
+    set(fuzz_launch "${CMAKE_CURRENT_SOURCE_DIR}/fuzz/clang.sh;compile;${FRICTIONLAB_CLANGXX}")
+    add_library(frictionlab_fuzz_parsers OBJECT ${PROJECT_SOURCE_DIR}/src/scenario/scenario.cpp
+                ${PROJECT_SOURCE_DIR}/src/core/fields.cpp ${PROJECT_SOURCE_DIR}/src/sweep/spec.cpp)
+    target_link_libraries(frictionlab_fuzz_parsers PRIVATE frictionlab_studies)
+    set_target_properties(frictionlab_fuzz_parsers PROPERTIES CXX_COMPILER_LAUNCHER "${fuzz_launch}")
+    set(fuzz_runs_scenario 2000)
+    set(fuzz_runs_spec 1000)  # each spec loads its base scenario once per swept value: slower per input
     foreach(fuzz scenario spec)
-      add_executable(fuzz_${fuzz} fuzz/fuzz_${fuzz}.cpp ${PROJECT_SOURCE_DIR}/src/scenario/scenario.cpp
-                     ${PROJECT_SOURCE_DIR}/src/core/fields.cpp ${PROJECT_SOURCE_DIR}/src/sweep/spec.cpp)
+      add_executable(fuzz_${fuzz} fuzz/fuzz_${fuzz}.cpp $<TARGET_OBJECTS:frictionlab_fuzz_parsers>)
       target_link_libraries(fuzz_${fuzz} PRIVATE frictionlab_studies)
-      set_target_properties(fuzz_${fuzz} PROPERTIES
-        CXX_COMPILER_LAUNCHER "${CMAKE_CURRENT_SOURCE_DIR}/fuzz/clang.sh;compile;${FRICTIONLAB_CLANGXX}"
+      set_target_properties(fuzz_${fuzz} PROPERTIES CXX_COMPILER_LAUNCHER "${fuzz_launch}"
         RULE_LAUNCH_LINK "${CMAKE_CURRENT_SOURCE_DIR}/fuzz/clang.sh link ${FRICTIONLAB_CLANGXX}")
       add_test(NAME fuzz_${fuzz} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run.sh $<TARGET_FILE:fuzz_${fuzz}>
-               ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/${fuzz}_corpus ${CMAKE_CURRENT_BINARY_DIR}/fuzz_${fuzz}_new 2000)
+               ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/${fuzz}_corpus ${CMAKE_CURRENT_BINARY_DIR}/fuzz_${fuzz}_new ${fuzz_runs_${fuzz}})
       set_tests_properties(fuzz_${fuzz} PROPERTIES LABELS fuzz TIMEOUT 120)
     endforeach()
   endif()
