@@ -131,6 +131,14 @@ TEST(Hardening, DuplicateKeysAreErrorsWithFileLineAndKey) {
                        "--set loop={duration: 1, duration: 2} line 1: duplicate key 'duration' in loop"));
 }
 
+// Found by tests/fuzz/fuzz_scenario: an alias inside its own anchor is a cycle in yaml-cpp's
+// nodes, and the duplicate-key walk followed it until the stack overflowed (a crash).
+TEST(Hardening, AnAliasInsideItsOwnAnchorIsRefusedNotACrash) {
+  EXPECT_TRUE(contains(load_error("kind: mass_pid\nb: &b [*b]\n", {}, true), "nested more than 64 levels deep"));
+  EXPECT_TRUE(contains(load_error("kind: mass_pid\nb: &b {x: *b}\n", {}, true), "nested more than 64 levels deep"));
+  EXPECT_TRUE(contains(load_error(kMass, {"pid=&p {kp: *p}"}, true), "--set pid=&p {kp: *p} line"));
+}
+
 TEST(Hardening, AnEmptyValueIsAnErrorNotTheDefault) {
   EXPECT_TRUE(contains(load_error(kMass, {"pid.kp="}, true), "--set pid.kp=: no value"));
   EXPECT_TRUE(contains(load_error(kMass, {"pid.kp=~"}, true), "--set pid.kp=~: no value"));

@@ -194,9 +194,19 @@ namespace {
 
 // Refuses a mapping that names a key twice (YAML says keys are unique; yaml-cpp keeps both and
 // lookups see the first), anywhere in the tree.
-void check_unique_keys(const YAML::Node& n, const std::string& where_prefix, const std::string& path) {
+// Deeper nesting is refused: no scenario needs it, and an alias inside its own anchor
+// (`b: &b [*b]`) makes yaml-cpp build a cycle that a recursive walk would follow until the stack
+// overflows (found by tests/fuzz/fuzz_scenario).
+constexpr int kMaxNesting = 64;
+
+void check_unique_keys(const YAML::Node& n, const std::string& where_prefix, const std::string& path, int depth = 0) {
+  if (depth > kMaxNesting)
+    throw InvalidParameter(fmt::format("{}{}: {} is nested more than {} levels deep (an alias inside its own anchor?)",
+                                       where_prefix, n.Mark().line + 1, path.empty() ? "the scenario" : shown(path),
+                                       kMaxNesting));
   if (n.IsSequence()) {
-    for (std::size_t i = 0; i < n.size(); ++i) check_unique_keys(n[i], where_prefix, fmt::format("{}[{}]", path, i));
+    for (std::size_t i = 0; i < n.size(); ++i)
+      check_unique_keys(n[i], where_prefix, fmt::format("{}[{}]", path, i), depth + 1);
     return;
   }
   if (!n.IsMap()) return;
@@ -207,7 +217,7 @@ void check_unique_keys(const YAML::Node& n, const std::string& where_prefix, con
     if (auto [pos, fresh] = seen.emplace(key, line); !fresh)
       throw InvalidParameter(fmt::format("{}{}: duplicate key '{}' in {} (first given at line {})", where_prefix,
                                          line, shown(key), path.empty() ? "the scenario" : path, pos->second));
-    check_unique_keys(it->second, where_prefix, join_path(path, key));
+    check_unique_keys(it->second, where_prefix, join_path(path, key), depth + 1);
   }
 }
 
