@@ -14,6 +14,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <filesystem>
@@ -28,73 +29,34 @@
 
 #include "frictionlab/io/files.hpp"
 #include "frictionlab/report/plot.hpp"
+#include "support/process.hpp"
 
 namespace fs = std::filesystem;
 using namespace frictionlab;
 
 namespace {
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using test_support::Child;
+using test_support::finish;
+using test_support::Result;
+using test_support::slurp;
 
-struct Spawn {
+// The command line with `args`, started in `cwd` (where a "touch PWNED" would land; stdout.txt
+// and stderr.txt go there), with an optional fake-program folder first in PATH and a file-size limit.
+struct Cli {
   std::vector<std::string> args;
-  fs::path cwd;                      // the child's working folder (where a "touch PWNED" would land)
-  std::string path_prefix;           // prepended to PATH (a fake gnuplot)
-  long file_size_limit = -1;         // RLIMIT_FSIZE in bytes: a full disk, portably
+  fs::path cwd;
+  std::string path_prefix;
+  long file_size_limit = -1;
 };
 
-struct Child {
-  pid_t pid = -1;
-  fs::path dir;
-};
-
-Child start(const Spawn& s) {
-  Child c;
-  c.dir = s.cwd;
-  const std::string out = (s.cwd / "stdout.txt").string(), err = (s.cwd / "stderr.txt").string();
+Child start(const Cli& c) {
   std::vector<std::string> argv{FRICTIONLAB_CLI};
-  argv.insert(argv.end(), s.args.begin(), s.args.end());
-  std::vector<char*> a;
-  for (auto& x : argv) a.push_back(x.data());
-  a.push_back(nullptr);
-  std::string path = s.path_prefix.empty() ? std::string(::getenv("PATH")) : s.path_prefix + ":" + ::getenv("PATH");
-  c.pid = ::fork();
-  if (c.pid == 0) {
-    if (::chdir(s.cwd.c_str()) != 0) ::_exit(120);
-    const int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (o < 0 || e < 0) ::_exit(121);
-    ::dup2(o, 1);
-    ::dup2(e, 2);
-    ::setenv("PATH", path.c_str(), 1);
-    if (s.file_size_limit >= 0) {
-      std::signal(SIGXFSZ, SIG_IGN);  // writes past the limit fail with EFBIG instead
-      const rlimit rl{static_cast<rlim_t>(s.file_size_limit), static_cast<rlim_t>(s.file_size_limit)};
-      ::setrlimit(RLIMIT_FSIZE, &rl);
-    }
-    ::execv(a[0], a.data());
-    ::_exit(122);
-  }
-  return c;
+  argv.insert(argv.end(), c.args.begin(), c.args.end());
+  return test_support::start({argv, c.cwd, c.path_prefix, c.file_size_limit});
 }
 
-struct Result {
-  int status;
-  std::string out, err;
-};
-
-Result finish(const Child& c) {
-  int st = 0;
-  ::waitpid(c.pid, &st, 0);
-  return {WIFEXITED(st) ? WEXITSTATUS(st) : 1000 + WTERMSIG(st), slurp(c.dir / "stdout.txt"), slurp(c.dir / "stderr.txt")};
-}
-
-Result cli(const Spawn& s) { return finish(start(s)); }
+Result cli(const Cli& c) { return finish(start(c)); }
 
 fs::path scratch(const std::string& name) {
   const fs::path p = fs::temp_directory_path() / ("frictionlab_hardening_" + name + "_" + std::to_string(::getpid()));
@@ -356,6 +318,40 @@ TEST(HardeningIo, ManifestNamesTheRunsFiles) {
   } else {
     ADD_FAILURE() << "pid.kp=1e15 was expected to diverge: " << r.status << "\n" << r.err;
   }
+  fs::remove_all(dir);
+}
+
+// A run that diverges (issue 10: LuGre σ0 = 1e308 makes the friction force -inf within 20 ms)
+// exits 1 with the time, signal and value on stderr, prints no metrics, and writes nothing that
+// claims success: summary.json says ok: false with the message and time, the trace holds the rows
+// before the divergence and no nan/inf, no figures, and the manifest names only the files written.
+TEST(HardeningIo, DivergedRunExitsOneAndClaimsNoSuccess) {
+  const fs::path dir = scratch("diverged");
+  const auto r = cli({{"run", "ekbf_rig", "--set", "loop.duration=0.5", "--set", "plant.friction.lugre.sigma0=1e308",
+                       "--out", "o"}, dir});
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.err.find("error: run failed: diverged at t = "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("friction_force = -inf"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("nan"), std::string::npos) << r.err;
+  EXPECT_EQ(r.out.find("rms_error_rad"), std::string::npos) << "metrics printed for a failed run:\n" << r.out;
+  const auto summary = nlohmann::json::parse(slurp(dir / "o/summary.json"));
+  EXPECT_FALSE(summary["ok"].get<bool>());
+  EXPECT_NE(summary["message"].get<std::string>().find("diverged at t = "), std::string::npos);
+  const double t_fail = summary["failure_time_s"].get<double>();
+  EXPECT_GT(t_fail, 0.0);
+  EXPECT_LT(t_fail, 0.5);
+  const std::string trace = slurp(dir / "o/trace.csv");
+  EXPECT_GT(std::count(trace.begin(), trace.end(), '\n'), 2) << "the rows before the divergence are kept";
+  for (const char* bad : {"nan", "inf", "NaN", "Inf"}) EXPECT_EQ(trace.find(bad), std::string::npos) << bad;
+  EXPECT_EQ(slurp(dir / "o/summary.json").find("NaN"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir / "o/signals.png"));
+  EXPECT_FALSE(fs::exists(dir / "o/signals.svg"));
+  std::vector<std::string> names;
+  const auto manifest = nlohmann::json::parse(slurp(dir / "o/manifest.json"));
+  for (const auto& f : manifest["files"]) names.push_back(f["name"]);
+  EXPECT_EQ(names, (std::vector<std::string>{"trace.csv", "summary.json"}));
+  EXPECT_TRUE(strays(dir / "o", {"trace.csv", "summary.json", "manifest.json", ".frictionlab.lock"}).empty());
+  EXPECT_TRUE(temporaries(dir).empty());
   fs::remove_all(dir);
 }
 

@@ -5,7 +5,6 @@
 
 #include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -24,58 +23,35 @@
 #include "frictionlab/core/error.hpp"
 #include "frictionlab/sweep/spec.hpp"
 #include "studies/builtin.hpp"
+#include "support/process.hpp"
 
-extern char** environ;
 
 namespace fs = std::filesystem;
+namespace test_support = frictionlab::test_support;
 
 namespace {
 
-struct Result {
-  int status;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using test_support::Result;
+using test_support::slurp;
+using test_support::wait_status;
 
 // Starts a program from an argument vector (no shell), stdout and stderr to files; with
 // new_session, in a session of its own (its id is the child's pid), so that the processes it
 // starts can be found after it is gone (session_members).
 pid_t spawn(const std::vector<std::string>& argv, const fs::path& out, const fs::path& err, bool new_session = false) {
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawnattr_t attr;
-  posix_spawnattr_init(&attr);
-  if (new_session) posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSID);
-  std::vector<char*> args;
-  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  pid_t pid = -1;
-  const int rc = posix_spawnp(&pid, args[0], &fa, &attr, args.data(), environ);
-  posix_spawnattr_destroy(&attr);
-  posix_spawn_file_actions_destroy(&fa);
-  EXPECT_EQ(rc, 0) << "cannot start " << argv[0];
-  return pid;
+  test_support::Spawn s;
+  s.argv = argv;
+  s.out = out;
+  s.err = err;
+  s.new_session = new_session;
+  return test_support::start(s).pid;
 }
 
-int wait_status(pid_t pid) {
-  int st = 0;
-  waitpid(pid, &st, 0);
-  return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-}
-
-Result run(std::vector<std::string> argv, const fs::path& dir) {
+// The program's stdout and stderr in dir (created).
+Result run(const std::vector<std::string>& argv, const fs::path& dir) {
   fs::create_directories(dir);
-  const pid_t pid = spawn(argv, dir / "stdout.txt", dir / "stderr.txt");
-  const int st = wait_status(pid);
-  return {st, slurp(dir / "stdout.txt"), slurp(dir / "stderr.txt")};
+  return test_support::finish(test_support::Child{spawn(argv, dir / "stdout.txt", dir / "stderr.txt"), dir / "stdout.txt",
+                                                  dir / "stderr.txt"});
 }
 
 Result cli(std::vector<std::string> args, const fs::path& dir) {
@@ -217,6 +193,14 @@ TEST(Sweep, BadSpecsExitTwoNamingFileLineKeyAndWriteNothing) {
       {"not_field.yaml", "base: mass_lugre_pid\ngrid:\n  plant.inertai: [1, 2]\n", "not_field.yaml:3: grid.plant.inertai"},
       {"bad_value.yaml", "base: mass_lugre_pid\ngrid:\n  plant.inertia: [1, -2]\n", "bad_value.yaml:3: grid.plant.inertia = -2"},
       {"bad_metric.yaml", "base: mass_lugre_pid\nmetrics: [rms_error_m, rms_eror]\n", "bad_metric.yaml:2: metrics[1]"},
+      // Found by tests/fuzz/fuzz_spec: a list or mapping as a key escaped as a yaml-cpp exception.
+      {"list_key.yaml", "base: mass_lugre_pid\ngrid:\n  [a, b]: [1, 2]\n", "list_key.yaml:3: grid has a list as a key"},
+      {"map_key.yaml", "base: mass_lugre_pid\nrandom:\n  {x: 1}: {dist: uniform, low: 0, high: 1}\n",
+       "map_key.yaml:3: random has a mapping as a key"},
+      {"top_key.yaml", "base: mass_lugre_pid\n[seed]: 1\n", "top_key.yaml:2: the spec has a list as a key"},
+      {"set_key.yaml", "base: {scenario: mass_lugre_pid, set: {[a]: 1}}\n", "set_key.yaml:1: base.set has a list as a key"},
+      // A long value is echoed cut to 80 characters, with its length.
+      {"long_value.yaml", "base: mass_lugre_pid\nseed: " + std::string(5000, '9') + "x\n", "... (5001 bytes in all)"},
   };
   for (const auto& b : bad) {
     std::ofstream(dir / b.name) << b.text;
@@ -311,10 +295,11 @@ TEST(Sweep, KilledMidRunThenResumedLosesAndDuplicatesNothing) {
     const std::string before = status_of(db, dir);
     EXPECT_NE(before.find("integrity  ok"), std::string::npos) << before;
     if (sig == SIGTERM) {
+      // It stops cleanly and exits 143 (the shell's code for SIGTERM); SIGKILL kills it.
       EXPECT_EQ(st, 128 + SIGTERM) << slurp(dir / "e.txt");
       EXPECT_NE(slurp(dir / "e.txt").find("stopped by signal 15"), std::string::npos) << slurp(dir / "e.txt");
     } else {
-      EXPECT_EQ(st, 128 + SIGKILL);
+      EXPECT_EQ(st, test_support::kSignalled + SIGKILL);
     }
     EXPECT_EQ(before.find("to do      0\n"), std::string::npos) << "killed too late to test resume: " << before;
     r = cli({"sweep", spec.string(), "--db", db.string(), "--jobs", "2"}, dir / "resume");
@@ -415,7 +400,7 @@ TEST(Sweep, MpirunStoppedBySigtermOrKilledThenResumedGivesTheSameTable) {
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
       EXPECT_TRUE(session_members(pid).empty()) << "ranks still running 5 s after mpirun ended on SIGTERM";
     } else {
-      EXPECT_EQ(st, 128 + SIGKILL);
+      EXPECT_EQ(st, test_support::kSignalled + SIGKILL);
       // The ranks outlive mpirun. Freeze them (by pid: the members of mpirun's session), so
       // that the writer, rank 0, certainly still holds the lock while a second sweep tries.
       const std::vector<pid_t> orphans = session_members(pid);
