@@ -12,6 +12,16 @@ option(FRICTIONLAB_WERROR "Treat warnings as errors on frictionlab's own targets
 option(FRICTIONLAB_RT_ONLY "Build frictionlab::rt alone (needs Eigen only; no simulator, scenarios, studies)" OFF)
 
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# Unity builds (issue 9): each target's sources are compiled in batches, so the heavy headers
+# (Eigen, fmt, nlohmann-json, CLI11, Ceres, GoogleTest) are parsed and their templates instantiated
+# once per batch instead of once per file; the test command builds about twice as fast. Turn off
+# with -DCMAKE_UNITY_BUILD=OFF when editing one file at a time.
+if(NOT DEFINED CMAKE_UNITY_BUILD)
+  set(CMAKE_UNITY_BUILD ON)
+endif()
+if(NOT DEFINED CMAKE_UNITY_BUILD_BATCH_SIZE)
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
+endif()
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
 endif()

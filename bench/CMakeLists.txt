@@ -9,6 +9,8 @@ add_executable(frictionlab_bench
   flat/flat_common.cpp flat/flat_core.cpp flat/flat_ekbf_rig.cpp flat/flat_ekbf_sim.cpp
   flat/flat_feeddrive.cpp flat/flat_feeddrive_ident.cpp)
 target_include_directories(frictionlab_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# Not a unity build: the flat baselines stay separate translation units, as written by hand.
+set_target_properties(frictionlab_bench PROPERTIES UNITY_BUILD OFF)
 target_link_libraries(frictionlab_bench PRIVATE frictionlab::frictionlab frictionlab_studies benchmark::benchmark frictionlab_warnings)
 
 # Work-precision: error against the tight CVODE reference versus cost, per LuGre case.

@@ -2,32 +2,32 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# One executable per test file keeps rebuilds small; all share the allocation guard.
+# One test executable, compiled in unity batches (issue 9: the test command's build time); ctest
+# still runs each test case on its own (gtest_discover_tests). All share the allocation guard.
 add_library(frictionlab_test_support STATIC support/alloc_guard.cpp support/main.cpp support/matrix_checks.cpp
             support/process.cpp)
 target_include_directories(frictionlab_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(frictionlab_test_support PUBLIC frictionlab::frictionlab frictionlab_studies GTest::gtest)
 
 file(GLOB FRICTIONLAB_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
-foreach(src ${FRICTIONLAB_TEST_SOURCES})
-  get_filename_component(name ${src} NAME_WE)
-  add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE frictionlab_test_support frictionlab_warnings)
-  if(FRICTIONLAB_EIGEN_NO_MALLOC)
-    target_compile_definitions(${name} PRIVATE EIGEN_RUNTIME_NO_MALLOC)
-  endif()
-  target_compile_definitions(${name} PRIVATE FRICTIONLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
-endforeach()
+add_executable(frictionlab_tests ${FRICTIONLAB_TEST_SOURCES})
+target_link_libraries(frictionlab_tests PRIVATE frictionlab_test_support frictionlab_warnings)
+if(FRICTIONLAB_EIGEN_NO_MALLOC)
+  target_compile_definitions(frictionlab_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+endif()
+target_compile_definitions(frictionlab_tests PRIVATE FRICTIONLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(frictionlab_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 # The LinuxCNC components' period logic (linuxcnc/src), without HAL.
-target_include_directories(test_linuxcnc_core PRIVATE ${PROJECT_SOURCE_DIR}/linuxcnc/src ${PROJECT_SOURCE_DIR}/linuxcnc/tests)
+target_include_directories(frictionlab_tests PRIVATE ${PROJECT_SOURCE_DIR}/linuxcnc/src ${PROJECT_SOURCE_DIR}/linuxcnc/tests)
 
-# The command line, end to end: exit codes, outputs, nothing written on bad input.
-target_compile_definitions(test_cli PRIVATE FRICTIONLAB_CLI="$<TARGET_FILE:frictionlab_cli>")
-add_dependencies(test_cli frictionlab_cli)
-target_compile_definitions(test_cli_presliding PRIVATE FRICTIONLAB_CLI="$<TARGET_FILE:frictionlab_cli>")
-add_dependencies(test_cli_presliding frictionlab_cli)
+# The command line end to end (test_cli*, test_hardening_io, test_sweep): exit codes, outputs,
+# nothing written on bad input, hostile paths, the sweep verb with threads, shards, MPI and kills.
+target_compile_definitions(frictionlab_tests PRIVATE FRICTIONLAB_CLI="$<TARGET_FILE:frictionlab_cli>")
+if(FRICTIONLAB_SWEEP_MPI AND MPIEXEC_EXECUTABLE)
+  target_compile_definitions(frictionlab_tests PRIVATE FRICTIONLAB_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()
+add_dependencies(frictionlab_tests frictionlab_cli)
 
 # An installed package that a separate project can find_package.
 add_test(NAME install_consumer
@@ -70,6 +70,7 @@ list(APPEND rt_checks ${rt_stage}/check_rt_umbrella.cpp)
 add_custom_target(frictionlab_rt_headers_staged DEPENDS ${rt_staged})
 # Built by its test only (EXCLUDE_FROM_ALL): it compiles headers, it runs nothing.
 add_library(frictionlab_rt_headers_standalone OBJECT EXCLUDE_FROM_ALL ${rt_checks})
+set_target_properties(frictionlab_rt_headers_standalone PROPERTIES UNITY_BUILD OFF)  # each header alone
 add_dependencies(frictionlab_rt_headers_standalone frictionlab_rt_headers_staged)
 target_include_directories(frictionlab_rt_headers_standalone PRIVATE ${rt_stage}/include)
 target_link_libraries(frictionlab_rt_headers_standalone PRIVATE Eigen3::Eigen frictionlab_warnings)
@@ -77,10 +78,6 @@ target_compile_features(frictionlab_rt_headers_standalone PRIVATE cxx_std_20)
 add_test(NAME rt_headers_standalone
          COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target frictionlab_rt_headers_standalone)
 set_tests_properties(rt_headers_standalone PROPERTIES LABELS "integration;packaging")
-
-# Hostile outputs (issue 10): the command line started from argument vectors with hostile paths.
-target_compile_definitions(test_hardening_io PRIVATE FRICTIONLAB_CLI="$<TARGET_FILE:frictionlab_cli>")
-add_dependencies(test_hardening_io frictionlab_cli)
 
 # A libFuzzer target for the CSV reader, with Debian's clang when it is installed (tests/fuzz/).
 find_program(FRICTIONLAB_CLANGXX NAMES clang++-14 clang++)
@@ -108,13 +105,13 @@ if(FRICTIONLAB_CLANGXX)
     add_library(frictionlab_fuzz_parsers OBJECT ${PROJECT_SOURCE_DIR}/src/scenario/scenario.cpp
                 ${PROJECT_SOURCE_DIR}/src/core/fields.cpp ${PROJECT_SOURCE_DIR}/src/sweep/spec.cpp)
     target_link_libraries(frictionlab_fuzz_parsers PRIVATE frictionlab_studies)
-    set_target_properties(frictionlab_fuzz_parsers PROPERTIES CXX_COMPILER_LAUNCHER "${fuzz_launch}")
+    set_target_properties(frictionlab_fuzz_parsers PROPERTIES CXX_COMPILER_LAUNCHER "${fuzz_launch}" UNITY_BUILD OFF)
     set(fuzz_runs_scenario 2000)
     set(fuzz_runs_spec 1000)  # each spec loads its base scenario once per swept value: slower per input
     foreach(fuzz scenario spec)
       add_executable(fuzz_${fuzz} fuzz/fuzz_${fuzz}.cpp $<TARGET_OBJECTS:frictionlab_fuzz_parsers>)
       target_link_libraries(fuzz_${fuzz} PRIVATE frictionlab_studies)
-      set_target_properties(fuzz_${fuzz} PROPERTIES CXX_COMPILER_LAUNCHER "${fuzz_launch}"
+      set_target_properties(fuzz_${fuzz} PROPERTIES CXX_COMPILER_LAUNCHER "${fuzz_launch}" UNITY_BUILD OFF
         RULE_LAUNCH_LINK "${CMAKE_CURRENT_SOURCE_DIR}/fuzz/clang.sh link ${FRICTIONLAB_CLANGXX}")
       add_test(NAME fuzz_${fuzz} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run.sh $<TARGET_FILE:fuzz_${fuzz}>
                ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/${fuzz}_corpus ${CMAKE_CURRENT_BINARY_DIR}/fuzz_${fuzz}_new ${fuzz_runs_${fuzz}})
@@ -122,10 +119,3 @@ if(FRICTIONLAB_CLANGXX)
     endforeach()
   endif()
 endif()
-
-# The sweep verb end to end (threads, shards, MPI when built with it, kills and resumes).
-target_compile_definitions(test_sweep PRIVATE FRICTIONLAB_CLI="$<TARGET_FILE:frictionlab_cli>")
-if(FRICTIONLAB_SWEEP_MPI AND MPIEXEC_EXECUTABLE)
-  target_compile_definitions(test_sweep PRIVATE FRICTIONLAB_MPIEXEC="${MPIEXEC_EXECUTABLE}")
-endif()
-add_dependencies(test_sweep frictionlab_cli)

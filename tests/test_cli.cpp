@@ -12,16 +12,18 @@
 
 #include <nlohmann/json.hpp>
 
+#include "support/process.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
+struct ShellResult {
   int status;
   std::string err;
 };
 
-Result cli(const std::string& args, const fs::path& dir) {
+ShellResult cli(const std::string& args, const fs::path& dir) {
   fs::create_directories(dir);
   const fs::path err = dir / "stderr.txt";
   const std::string cmd = std::string(FRICTIONLAB_CLI) + " " + args + " > " + (dir / "stdout.txt").string() + " 2> " +
@@ -33,11 +35,7 @@ Result cli(const std::string& args, const fs::path& dir) {
   return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, ss.str()};
 }
 
-fs::path scratch(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("frictionlab_test_cli_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  return p;
-}
+using frictionlab::test_support::scratch;
 
 bool has_temporaries(const fs::path& dir) {
   for (const auto& e : fs::recursive_directory_iterator(dir))

@@ -32,23 +32,8 @@ namespace {
 using test_support::Result;
 using test_support::slurp;
 
-// The command line with args, from an argument vector (no shell); stdout and stderr in dir.
-Result cli(std::vector<std::string> args, const fs::path& dir) {
-  fs::create_directories(dir);
-  args.insert(args.begin(), FRICTIONLAB_CLI);
-  test_support::Spawn s;
-  s.argv = std::move(args);
-  s.out = dir / "stdout.txt";
-  s.err = dir / "stderr.txt";
-  return test_support::run(s);
-}
-
-fs::path scratch(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("frictionlab_test_cli_presliding_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
+using test_support::cli;
+using test_support::scratch;
 
 // A measured log of the classic LuGre set under a sine, as CSV with a header (line 1) and one row
 // per sample (row k on line k + 2).

@@ -19,7 +19,7 @@ using namespace frictionlab;
 
 namespace {
 
-std::map<std::string, double> run(std::vector<std::string> sets, scenario::Outcome* keep = nullptr) {
+std::map<std::string, double> run_feeddrive(std::vector<std::string> sets, scenario::Outcome* keep = nullptr) {
   scenario::Scenario s = scenario::load("feeddrive_circle", sets);
   scenario::Outcome o = s.run(scenario::RunOptions{});
   EXPECT_TRUE(o.run.ok) << o.run.message;
@@ -49,7 +49,7 @@ TEST(FeedDriveControl, NominalPlantKeepsSlidingVariableNearZero) {
         "controller.smc.viscous_y=0", "loop.sensor.resolution=0", "plant.y.initial_velocity=0.0012566370614359172",
         "loop.duration=10", "loop.control_period=" + std::to_string(period)};
     scenario::Outcome o;
-    const auto m = run(nominal, &o);
+    const auto m = run_feeddrive(nominal, &o);
     double s_max = 0.0;
     for (const char* c : {"S_t", "S_n"})
       for (double v : o.trace.column(c)) s_max = std::max(s_max, std::fabs(v));
@@ -94,8 +94,8 @@ TEST(FeedDriveControl, UnitScalingLeavesContourErrorsUnchanged) {
   const std::vector<std::string> common{"loop.sensor.resolution=0", "loop.duration=6", "plant.x.disturbance.offset=0.2",
                                         "plant.y.disturbance.offset=0.2"};
   for (const auto& variant : {std::vector<std::string>{}, kFd, std::vector<std::string>{"controller.smc.adaptive=true"}}) {
-    const auto a = run(common + variant);
-    const auto b = run(common + variant + scaled);
+    const auto a = run_feeddrive(common + variant);
+    const auto b = run_feeddrive(common + variant + scaled);
     for (const char* metric : {"contour_error_mean_um", "contour_error_max_um", "true_contour_error_max_um",
                                "tracking_error_max_x_um", "tracking_error_max_y_um"})
       EXPECT_NEAR(b.at(metric), a.at(metric), 1e-6 * a.at(metric)) << metric;
@@ -105,7 +105,7 @@ TEST(FeedDriveControl, UnitScalingLeavesContourErrorsUnchanged) {
 
 TEST(FeedDriveControl, AdaptiveGainNeverDecreasesAndRespectsItsBound) {
   scenario::Outcome o;
-  run({"controller.smc.adaptive=true", "controller.smc.gain_max=60", "loop.duration=8"}, &o);
+  run_feeddrive({"controller.smc.adaptive=true", "controller.smc.gain_max=60", "loop.duration=8"}, &o);
   for (const char* c : {"K_c_t", "K_c_n"}) {
     const auto& g = o.trace.column(c);
     EXPECT_DOUBLE_EQ(g.front(), 20.0);
@@ -121,8 +121,8 @@ TEST(FeedDriveControl, AdaptiveGainNeverDecreasesAndRespectsItsBound) {
 // far beyond the sampled-data limit at 5 ms: the control chatters. The default Q/δ = 100 1/s
 // does not.
 TEST(FeedDriveControl, Eq16SwitchingGainChattersAtFiveMilliseconds) {
-  const auto small = run({"loop.duration=6"});
-  const auto eq16 = run({"loop.duration=6", "controller.smc.switching_t=0.0419", "controller.smc.switching_n=0.0419"});
+  const auto small = run_feeddrive({"loop.duration=6"});
+  const auto eq16 = run_feeddrive({"loop.duration=6", "controller.smc.switching_t=0.0419", "controller.smc.switching_n=0.0419"});
   std::printf("chatter (RMS sample-to-sample change of f_c,x): default Q %.3g N, Eq. 16 Q %.3g N\n",
               small.at("control_chatter_x_N"), eq16.at("control_chatter_x_N"));
   EXPECT_GT(eq16.at("control_chatter_x_N"), 20.0 * small.at("control_chatter_x_N"));
@@ -132,8 +132,8 @@ TEST(FeedDriveControl, Eq16SwitchingGainChattersAtFiveMilliseconds) {
 // compensator then adds a second time; fed the residual it estimates only what Eq. 4 misses.
 TEST(FeedDriveControl, ObserverOnTotalInputCountsFrictionTwice) {
   scenario::Outcome res, tot;
-  const auto r = run(kFd + std::vector<std::string>{"loop.duration=8"}, &res);
-  const auto t = run(kFd + std::vector<std::string>{"loop.duration=8", "controller.observer_input=total"}, &tot);
+  const auto r = run_feeddrive(kFd + std::vector<std::string>{"loop.duration=8"}, &res);
+  const auto t = run_feeddrive(kFd + std::vector<std::string>{"loop.duration=8", "controller.observer_input=total"}, &tot);
   const auto mean_abs = [](const std::vector<double>& v) {
     double s = 0;
     for (std::size_t i = v.size() / 2; i < v.size(); ++i) s += std::fabs(v[i]);
@@ -156,8 +156,8 @@ TEST(FeedDriveControl, CompensatorVelocitySourceDecidesSignFlips) {
     return n;
   };
   scenario::Outcome ref, meas;
-  run(kFd, &ref);
-  run(kFd + std::vector<std::string>{"controller.compensator_x.velocity=measured",
+  run_feeddrive(kFd, &ref);
+  run_feeddrive(kFd + std::vector<std::string>{"controller.compensator_x.velocity=measured",
                                      "controller.compensator_y.velocity=measured"},
       &meas);
   const int fr = flips(ref.trace.column("f_f_x")), fm = flips(meas.trace.column("f_f_x"));
@@ -216,12 +216,12 @@ TEST(FeedDrivePlant, DefaultFrictionIsThePapersStaticCurve) {
 
 // Pitfall 5: with Eq. 4 compensating β3 v, the controller's C q̇ is dropped, so C has no effect.
 TEST(FeedDriveControl, ViscousFrictionIsCountedOnce) {
-  const auto a = run(kFd + std::vector<std::string>{"loop.duration=4"});
-  const auto b = run(kFd + std::vector<std::string>{"loop.duration=4", "controller.smc.viscous_x=1e5",
+  const auto a = run_feeddrive(kFd + std::vector<std::string>{"loop.duration=4"});
+  const auto b = run_feeddrive(kFd + std::vector<std::string>{"loop.duration=4", "controller.smc.viscous_x=1e5",
                                                     "controller.smc.viscous_y=1e5"});
   EXPECT_EQ(a.at("contour_error_mean_um"), b.at("contour_error_mean_um"));
-  const auto c = run(std::vector<std::string>{"loop.duration=4", "controller.smc.viscous_x=0", "controller.smc.viscous_y=0"});
-  const auto d = run(std::vector<std::string>{"loop.duration=4"});
+  const auto c = run_feeddrive(std::vector<std::string>{"loop.duration=4", "controller.smc.viscous_x=0", "controller.smc.viscous_y=0"});
+  const auto d = run_feeddrive(std::vector<std::string>{"loop.duration=4"});
   EXPECT_NE(c.at("contour_error_mean_um"), d.at("contour_error_mean_um")) << "without Eq. 4, C acts";
 }
 
@@ -266,9 +266,9 @@ TEST(FeedDriveControl, FigureEightEstimateTracksExactContourError) {
 // Pitfall 9: with motor constants the electrical energy (copper loss + mechanical power, no
 // regeneration) is reported; without them it is absent (NaN).
 TEST(FeedDriveControl, ElectricalEnergyOnlyWithMotorConstants) {
-  const auto none = run({"loop.duration=4"});
+  const auto none = run_feeddrive({"loop.duration=4"});
   EXPECT_TRUE(std::isnan(none.at("electrical_energy_x_J")));
-  const auto with = run({"loop.duration=4", "motor_x.force_constant=10", "motor_x.resistance=2"});
+  const auto with = run_feeddrive({"loop.duration=4", "motor_x.force_constant=10", "motor_x.resistance=2"});
   EXPECT_GT(with.at("electrical_energy_x_J"), 0.0);
   EXPECT_TRUE(std::isnan(with.at("electrical_energy_y_J")));
   EXPECT_EQ(with.at("energy_x_J"), none.at("energy_x_J"));

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "support/compare.hpp"
 #include "frictionlab/scenario/scenario.hpp"
 
 using namespace frictionlab;
@@ -31,12 +32,7 @@ std::vector<double> positions(const std::vector<std::string>& overrides) {
   return o.trace.column("theta");
 }
 
-double max_difference(const std::vector<double>& a, const std::vector<double>& b) {
-  EXPECT_EQ(a.size(), b.size());
-  double m = 0.0;
-  for (std::size_t i = 0; i < a.size() && i < b.size(); ++i) m = std::max(m, std::fabs(a[i] - b[i]));
-  return m;
-}
+using test_support::max_difference;
 
 struct Sweep {
   std::vector<int> substeps;

@@ -4,6 +4,8 @@
 // the file name.
 #include <gtest/gtest.h>
 
+#include "support/process.hpp"
+
 #include <unistd.h>
 
 #include <chrono>
@@ -36,12 +38,7 @@ std::vector<std::vector<std::string>> parse(const std::string& text, CsvLimits l
 
 using Rows = std::vector<std::vector<std::string>>;
 
-fs::path scratch(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("frictionlab_hardening_csv_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
+using test_support::scratch;
 
 std::string refusal(const fs::path& file, const std::string& text) {
   std::ofstream(file, std::ios::binary) << text;

@@ -58,12 +58,7 @@ Child start(const Cli& c) {
 
 Result cli(const Cli& c) { return finish(start(c)); }
 
-fs::path scratch(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("frictionlab_hardening_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
+using test_support::scratch;
 
 std::vector<std::string> temporaries(const fs::path& dir) {
   std::vector<std::string> t;

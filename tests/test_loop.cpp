@@ -18,7 +18,7 @@
 using namespace frictionlab;
 
 namespace {
-scenario::Outcome run(std::vector<std::string> sets) {
+scenario::Outcome run_mass(std::vector<std::string> sets) {
   return scenario::load("mass_lugre_pid", std::move(sets)).run(scenario::RunOptions{});
 }
 const std::vector<std::string> kLevelToZero{"plant.friction.level.offset=0.5", "plant.friction.level.amplitude=0.5",
@@ -27,7 +27,7 @@ const std::vector<std::string> kLevelToZero{"plant.friction.level.offset=0.5", "
 
 TEST(Loop, SameInputsAndSeedAreBitIdentical) {
   const std::vector<std::string> noisy{"loop.sensor.noise_std=1e-6", "loop.seed=7", "loop.duration=1"};
-  const auto a = run(noisy), b = run(noisy);
+  const auto a = run_mass(noisy), b = run_mass(noisy);
   ASSERT_EQ(a.trace.columns(), b.trace.columns());
   for (std::size_t c = 0; c < a.trace.columns(); ++c) {
     const auto& x = a.trace.column(static_cast<int>(c));
@@ -38,11 +38,11 @@ TEST(Loop, SameInputsAndSeedAreBitIdentical) {
   }
   auto other = noisy;
   other[1] = "loop.seed=8";
-  EXPECT_NE(run(other).trace.column("measured_theta"), a.trace.column("measured_theta"));
+  EXPECT_NE(run_mass(other).trace.column("measured_theta"), a.trace.column("measured_theta"));
 }
 
 TEST(Loop, DivergenceNamesTimeSignalAndValueAndKeepsRows) {
-  const auto o = run({"plant.inertia=1e-9", "loop.integrator.substeps=1"});
+  const auto o = run_mass({"plant.inertia=1e-9", "loop.integrator.substeps=1"});
   ASSERT_FALSE(o.run.ok);
   EXPECT_NE(o.run.message.find("diverged at t = "), std::string::npos) << o.run.message;
   EXPECT_TRUE(std::regex_search(o.run.message, std::regex(R"(: (theta|omega|friction_state) = -?[0-9.e+]+ \(bound)")))
@@ -57,7 +57,7 @@ TEST(Loop, LevelZeroPassesWithExactAndCvodeAndAgrees) {
   exact.push_back("loop.integrator.method=exact");
   cvode.push_back("loop.integrator.method=cvode");
   cvode.push_back("loop.integrator.rtol=1e-9");
-  const auto a = run(exact), b = run(cvode);
+  const auto a = run_mass(exact), b = run_mass(cvode);
   ASSERT_TRUE(a.run.ok) << a.run.message;
   ASSERT_TRUE(b.run.ok) << b.run.message;
   const auto& fa = a.trace.column("friction_force");
@@ -128,8 +128,8 @@ TEST(Sensor, QuantisesToTheResolution) {
 }
 
 TEST(Loop, ActuatorLimitClampsTheAppliedInput) {
-  const auto free = run({"loop.duration=1"});
-  const auto limited = run({"loop.duration=1", "loop.input_limit=1.2"});
+  const auto free = run_mass({"loop.duration=1"});
+  const auto limited = run_mass({"loop.duration=1", "loop.input_limit=1.2"});
   ASSERT_TRUE(limited.run.ok) << limited.run.message;
   double free_max = 0, limited_max = 0;
   for (double u : free.trace.column("u")) free_max = std::max(free_max, std::fabs(u));
@@ -141,7 +141,7 @@ TEST(Loop, ActuatorLimitClampsTheAppliedInput) {
 TEST(Loop, OneSampleOfIoDelayShiftsTheAppliedInput) {
   // With the delay, the input applied on [t_k, t_k+1] is the one computed at t_k-1: the first
   // period gets zero, and u_pid computed at k appears in u at k + 1 (no feedforward here).
-  const auto o = run({"loop.duration=0.05", "loop.io_delay_samples=1", "feedforward.acceleration=false"});
+  const auto o = run_mass({"loop.duration=0.05", "loop.io_delay_samples=1", "feedforward.acceleration=false"});
   ASSERT_TRUE(o.run.ok);
   const auto& u = o.trace.column("u");
   const auto& pid = o.trace.column("u_pid");
@@ -160,7 +160,7 @@ TEST(Loop, TraceBuffersAreReusedByTheNextRunOnThisThread) {
   std::vector<std::vector<double>> values;
   std::size_t bytes = 0;
   {
-    const auto a = run(sets);
+    const auto a = run_mass(sets);
     ASSERT_TRUE(a.run.ok) << a.run.message;
     for (std::size_t c = 0; c < a.trace.columns(); ++c) {
       const auto& col = a.trace.column(static_cast<int>(c));
@@ -171,7 +171,7 @@ TEST(Loop, TraceBuffersAreReusedByTheNextRunOnThisThread) {
   }
   EXPECT_EQ(sim::trace_pool_bytes(), bytes);
   {
-    const auto b = run(sets);
+    const auto b = run_mass(sets);
     ASSERT_EQ(b.trace.columns(), values.size());
     for (std::size_t c = 0; c < b.trace.columns(); ++c) {
       const auto& col = b.trace.column(static_cast<int>(c));
@@ -182,10 +182,10 @@ TEST(Loop, TraceBuffersAreReusedByTheNextRunOnThisThread) {
     EXPECT_EQ(sim::trace_pool_bytes(), 0u);  // every buffer taken
   }
   sim::set_trace_pool_limit(0);
-  { const auto c = run(sets); }
+  { const auto c = run_mass(sets); }
   EXPECT_EQ(sim::trace_pool_bytes(), 0u);
   sim::set_trace_pool_limit(bytes / 2);  // a limit keeps the pool below it
-  { const auto d = run(sets); }
+  { const auto d = run_mass(sets); }
   EXPECT_LE(sim::trace_pool_bytes(), bytes / 2);
   EXPECT_GT(sim::trace_pool_bytes(), 0u);
   sim::set_trace_pool_limit(limit);

@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "support/compare.hpp"
 #include "frictionlab/friction/gms.hpp"
 #include "frictionlab/plant/friction_rig.hpp"
 #include "support/presliding_sets.hpp"
@@ -33,11 +34,11 @@ struct Trace {
 template <int R>
 Trace run_rig(const plant::FrictionRigParams& p, const sim::IntegratorParams& ip, double period, double duration,
               bool (*stop)(const Trace&) = nullptr) {
-  using Rig = plant::FrictionRig<R>;
-  const Rig rig(p);
-  sim::PlantIntegrator<Rig> integrator(rig, ip);
-  typename Rig::StateVector x = rig.initial_state();
-  const typename Rig::InputVector u = Rig::InputVector::Zero();
+  using RigModel = plant::FrictionRig<R>;
+  const RigModel rig(p);
+  sim::PlantIntegrator<RigModel> integrator(rig, ip);
+  typename RigModel::StateVector x = rig.initial_state();
+  const typename RigModel::InputVector u = RigModel::InputVector::Zero();
   Trace tr;
   const auto samples = static_cast<long>(std::llround(duration / period));
   for (long k = 0; k <= samples; ++k) {
@@ -71,12 +72,7 @@ sim::IntegratorParams exact(int substeps) {
   return ip;
 }
 
-double max_difference(const std::vector<double>& a, const std::vector<double>& b) {
-  EXPECT_EQ(a.size(), b.size());
-  double m = 0.0;
-  for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i) m = std::max(m, std::fabs(a[i] - b[i]));
-  return m;
-}
+using test_support::max_difference;
 
 
 

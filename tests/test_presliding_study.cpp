@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "support/compare.hpp"
 #include "frictionlab/scenario/scenario.hpp"
 #include "frictionlab/study/study.hpp"
 
@@ -20,11 +21,7 @@ struct Fit {
   double s0, s0_sd, s0_true, s0_ok, s1, s1_sd, s1_true, s1_ok, chi2, cps, s0_lo, s0_hi, s1_lo, s1_hi;
 };
 
-double metric(const scenario::Outcome& o, const std::string& name) {
-  for (const auto& e : o.metrics.entries())
-    if (e.metric.name == name) return e.value;
-  return std::nan("");
-}
+using test_support::metric;
 
 Fit run_case(const std::string& id) {
   const auto* s = study::find_study("presliding-ident");

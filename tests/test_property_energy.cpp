@@ -35,11 +35,9 @@ using namespace frictionlab;
 
 namespace {
 
-unsigned long cases() { return test_support::property_cases(); }
-
-class Draw {
+class Sampler {
  public:
-  explicit Draw(std::uint64_t salt) : rng_(test_support::property_seed() * 0x9E3779B97F4A7C15ull + salt) {}
+  explicit Sampler(std::uint64_t salt) : rng_(test_support::property_seed() * 0x9E3779B97F4A7C15ull + salt) {}
   double uniform(double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng_); }
   double log_uniform(double lo, double hi) { return std::exp(uniform(std::log(lo), std::log(hi))); }
   bool coin() { return uniform(0, 1) < 0.5; }
@@ -54,7 +52,7 @@ class Draw {
   std::mt19937_64 rng_;
 };
 
-friction::StribeckSet stribeck_set(Draw& d) {
+friction::StribeckSet stribeck_set(Sampler& d) {
   friction::StribeckSet s;
   s.beta1 = d.log_uniform(1e-3, 1e3);
   s.beta2 = d.coin() ? s.beta1 * d.uniform(1.0, 3.0) : s.beta1 * d.uniform(0.0, 1.0);  // peak or dip
@@ -65,7 +63,7 @@ friction::StribeckSet stribeck_set(Draw& d) {
   return s;
 }
 
-friction::LuGreParams lugre_params(Draw& d) {
+friction::LuGreParams lugre_params(Sampler& d) {
   friction::LuGreParams p;
   p.coulomb = d.log_uniform(1e-3, 1e2);
   p.stiction = d.coin() ? p.coulomb * d.uniform(1.0, 3.0) : p.coulomb;
@@ -78,7 +76,7 @@ friction::LuGreParams lugre_params(Draw& d) {
   return p;
 }
 
-friction::LevelSchedule level(Draw& d) {
+friction::LevelSchedule level(Sampler& d) {
   friction::LevelSchedule l;
   if (d.coin()) {
     l.offset = d.uniform(0.2, 2.0);
@@ -92,8 +90,8 @@ friction::LevelSchedule level(Draw& d) {
 }  // namespace
 
 TEST(PropertyEnergy, StaticFrictionNeverSuppliesEnergy) {
-  Draw d(11);
-  const unsigned long n = 2000 * cases();
+  Sampler d(11);
+  const unsigned long n = 2000 * test_support::property_cases();
   for (unsigned long i = 0; i < n; ++i) {
     friction::Model m;
     if (d.coin()) {
@@ -121,8 +119,8 @@ TEST(PropertyEnergy, StaticFrictionNeverSuppliesEnergy) {
 }
 
 TEST(PropertyEnergy, LuGreSteadySlidingDissipatesAndTheBristleMapIsPassive) {
-  Draw d(12);
-  const unsigned long n = 2000 * cases();
+  Sampler d(12);
+  const unsigned long n = 2000 * test_support::property_cases();
   for (unsigned long i = 0; i < n; ++i) {
     const friction::LuGreParams p = lugre_params(d);
     const double lam = d.uniform(0.2, 2.0);
@@ -148,8 +146,8 @@ TEST(PropertyEnergy, LuGreBristleStaysInsideItsBound) {
   // A random velocity history (piecewise constant over decades, sign changes, rests) and a random
   // level schedule; the state stepped in closed form (advance_exact, the `exact` integrator's
   // friction step) and by the exact_step integrator of an inertia with LuGre under random input.
-  Draw d(13);
-  const unsigned long n = 20 * cases();
+  Sampler d(13);
+  const unsigned long n = 20 * test_support::property_cases();
   for (unsigned long i = 0; i < n; ++i) {
     friction::Model m;
     m.kind = friction::Kind::kLuGre;
@@ -190,8 +188,8 @@ TEST(PropertyEnergy, LuGreBristleStaysInsideItsBound) {
 }
 
 TEST(PropertyEnergy, InertiaPowerBalance) {
-  Draw d(14);
-  const unsigned long n = 10 * cases();
+  Sampler d(14);
+  const unsigned long n = 10 * test_support::property_cases();
   for (unsigned long i = 0; i < n; ++i) {
    // A case whose fastest rate needs more than 2e5 RK4 steps is drawn again (stiff bristles are
    // the exact integrator's business, and the test must stay fast).
@@ -335,13 +333,13 @@ bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
 }  // namespace
 
 TEST(PropertyEnergy, OneAndTwoThreadsGiveIdenticalResults) {
-  Draw d(15);
+  Sampler d(15);
   struct Case {
     std::string scenario;
     std::vector<std::string> sets;
   };
   std::vector<Case> list;
-  const unsigned long n = 2 * cases();
+  const unsigned long n = 2 * test_support::property_cases();
   for (unsigned long i = 0; i < n; ++i) {
     list.push_back({"mass_lugre_pid",
                     {fmt::format("loop.duration={}", d.uniform(0.05, 0.2)),

@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "support/compare.hpp"
 #include "frictionlab/core/error.hpp"
 #include "frictionlab/scenario/scenario.hpp"
 #include "frictionlab/study/study.hpp"
@@ -23,18 +24,14 @@ using namespace frictionlab;
 namespace {
 
 // Through the first level zero (t = 3.75 s) and beyond.
-const std::vector<std::string> kShort{"loop.duration=4"};
+const std::vector<std::string> kShortRun{"loop.duration=4"};
 
 scenario::Outcome run_sim(std::vector<std::string> sets) {
-  sets.insert(sets.begin(), kShort.begin(), kShort.end());
+  sets.insert(sets.begin(), kShortRun.begin(), kShortRun.end());
   return scenario::load("ekbf_sim", sets).run(scenario::RunOptions{});
 }
 
-double metric(const scenario::Outcome& o, const std::string& name) {
-  for (const auto& e : o.metrics.entries())
-    if (e.metric.name == name) return e.value;
-  return std::nan("");
-}
+using test_support::metric;
 
 double max_abs_difference(const std::vector<double>& a, const std::vector<double>& b) {
   double worst = 0.0;

@@ -54,10 +54,7 @@ Result run(const std::vector<std::string>& argv, const fs::path& dir) {
                                                   dir / "stderr.txt"});
 }
 
-Result cli(std::vector<std::string> args, const fs::path& dir) {
-  args.insert(args.begin(), FRICTIONLAB_CLI);
-  return run(args, dir);
-}
+using test_support::cli;
 
 // State and session of a process from /proc/<pid>/stat ("pid (comm) state ppid pgrp session
 // ..."); false when it is gone.
@@ -85,12 +82,7 @@ std::vector<pid_t> session_members(pid_t session) {
   return out;
 }
 
-fs::path scratch(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / fmt::format("frictionlab_test_sweep_{}_{}", name, ::getpid());
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
+using test_support::scratch;
 
 // A tiny sweep: 2 x 3 grid, 2 random draws, 2 seeds = 24 cases of a 0.05 s mass under PID.
 const char* kTiny = R"(base:

@@ -86,7 +86,7 @@ double reversal_stiffness(const identify::PreslidingLog& log, double fs) {
   return slopes[slopes.size() / 2];
 }
 
-struct Args {
+struct PreslidingArgs {
   std::string file, friction_file, fit = "both", out;
   identify::PreslidingColumns columns;
   identify::MeasurementNoise noise;
@@ -159,7 +159,7 @@ std::string verdict_text(const identify::PreslidingFit& fit, const identify::Pre
   return t;
 }
 
-int run_presliding(const Args& a) {
+int run_presliding(const PreslidingArgs& a) {
   if (a.friction_file.empty())
     throw InvalidParameter(
         "identify presliding needs the static friction curve: --friction FILE.yaml (a `friction:` map of model "
@@ -272,7 +272,7 @@ int run_presliding(const Args& a) {
 }  // namespace
 
 Command add_identify_presliding(CLI::App& identify) {
-  auto a = std::make_shared<Args>();
+  auto a = std::make_shared<PreslidingArgs>();
   auto* p = identify.add_subcommand(
       "presliding", "fit LuGre sigma0, sigma1 and GMS stiffnesses to a (time, position, force) log, with verdicts");
   p->add_option("LOG", a->file, "CSV file with a header of column names")->required();

@@ -43,7 +43,7 @@ sweep::Journal journal_of(const std::string& j) {
   throw InvalidParameter(fmt::format("--journal must be wal or delete, got '{}'", j));
 }
 
-struct Args {
+struct SweepArgs {
   std::string spec, db, shard, journal = "wal";
   int jobs = 1;
   bool quiet = false, profile = false;
@@ -57,7 +57,7 @@ struct MpiScope {
   ~MpiScope() { sweep::mpi_finalize(); }
 };
 
-int run_sweep(const Args& a) {
+int run_sweep(const SweepArgs& a) {
   MpiScope mpi;
   const int rank = sweep::mpi_rank();
   try {
@@ -102,7 +102,7 @@ int run_sweep(const Args& a) {
 }  // namespace
 
 Command add_sweep(CLI::App& app) {
-  auto a = std::make_shared<Args>();
+  auto a = std::make_shared<SweepArgs>();
   auto* sw = app.add_subcommand("sweep", "parameter studies and Monte Carlo into a SQLite database (threads, MPI, shards)");
   sw->add_option("SPEC", a->spec, "sweep spec (YAML: base, grid, random, samples, seeds, seed, metrics, keep_traces)");
   sw->add_option("--db", a->db, "the database (created, or resumed when it holds this spec)");

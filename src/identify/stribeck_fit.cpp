@@ -17,7 +17,7 @@
 namespace frictionlab::identify {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kNotFitted = std::numeric_limits<double>::quiet_NaN();
 // Search box of the nonlinear parameters: γ in [0.2, 10], v_o within 100x of the data's speeds.
 constexpr double kGammaMin = 0.2, kGammaMax = 10.0, kVoSpan = 100.0;
 
@@ -76,12 +76,12 @@ FitResult fit_reduced(const Points& pts) {
   const double s2 = r.squaredNorm() / dof;
   const Eigen::Matrix2d cov = s2 * (X.transpose() * X).completeOrthogonalDecomposition().pseudoInverse();
   FitResult out;
-  out.set = {b(0), b(0), b(1), kNaN, kNaN};
-  out.covariance.setConstant(kNaN);
+  out.set = {b(0), b(0), b(1), kNotFitted, kNotFitted};
+  out.covariance.setConstant(kNotFitted);
   out.covariance(0, 0) = out.covariance(0, 1) = out.covariance(1, 0) = out.covariance(1, 1) = cov(0, 0);
   out.covariance(0, 2) = out.covariance(2, 0) = out.covariance(1, 2) = out.covariance(2, 1) = cov(0, 1);
   out.covariance(2, 2) = cov(1, 1);
-  out.std_error = {std::sqrt(cov(0, 0)), std::sqrt(cov(0, 0)), std::sqrt(cov(1, 1)), kNaN, kNaN};
+  out.std_error = {std::sqrt(cov(0, 0)), std::sqrt(cov(0, 0)), std::sqrt(cov(1, 1)), kNotFitted, kNotFitted};
   out.residual_rms = std::sqrt(r.squaredNorm() / static_cast<double>(n));
   out.points = static_cast<int>(n);
   return out;

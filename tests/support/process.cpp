@@ -26,6 +26,25 @@ std::string slurp(const fs::path& p) {
   return ss.str();
 }
 
+fs::path scratch(const std::string& name) {
+  const auto* test = ::testing::UnitTest::GetInstance()->current_test_info();
+  const std::string suite = test ? test->test_suite_name() : "outside_a_test";
+  const fs::path p = fs::temp_directory_path() / ("frictionlab_" + suite + "_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p;
+}
+
+Result cli(std::vector<std::string> args, const fs::path& dir) {
+  fs::create_directories(dir);
+  args.insert(args.begin(), FRICTIONLAB_CLI);
+  Spawn s;
+  s.argv = std::move(args);
+  s.out = dir / "stdout.txt";
+  s.err = dir / "stderr.txt";
+  return run(s);
+}
+
 Child start(const Spawn& s) {
   Child c;
   if (s.argv.empty()) {

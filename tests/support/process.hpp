@@ -45,4 +45,11 @@ Result finish(const Child& c);
 // start + finish.
 Result run(const Spawn& s);
 
+// A fresh, empty folder temp/frictionlab_<test suite>_<name>_<pid> (what was there is removed).
+std::filesystem::path scratch(const std::string& name);
+
+// The command line (the FRICTIONLAB_CLI binary) with args, stdout.txt and stderr.txt in dir
+// (created when missing).
+Result cli(std::vector<std::string> args, const std::filesystem::path& dir);
+
 }  // namespace frictionlab::test_support
