@@ -77,3 +77,23 @@ def SmcContouring(params: Optional[Mapping[str, Any]] = None, path: Optional[Map
 def DahlCompensator(params: Optional[Mapping[str, Any]] = None, **fields: Any):
     """Dahl model compensator (control/dahl_compensator.hpp)."""
     return _core.rt._dahl_compensator(_params(params, fields))
+
+
+def FeedDriveController(params: Optional[Mapping[str, Any]] = None, path: Optional[Mapping[str, Any]] = None,
+                        **fields: Any):
+    """Seed 000 Sec. III controller stack for the biaxial feed drive, Eq. 5: f = f_c + f_f + f_d
+    (SMC/ASMC + Eq. 4 compensator + disturbance observer; the `controller` fields of a feeddrive
+    scenario) on a path (its `reference` fields). step(t [s], q_x, q_y [m] measured, period [s])
+    -> status, .force (f_x, f_y) [N], .signals; replay(period, t=, q_x=, q_y=) -> f_x, f_y [N],
+    r_x, r_y [m], e_tm, e_nm, e_tr, e_nr [m], S_t, S_n [m/s], K_c_t, K_c_n [1/s], f_c_*, f_f_*,
+    f_d_* [N], v_meas_x, v_meas_y [m/s], t_shift [s], status (the trace columns of that name)."""
+    return _core.rt.FeedDriveController(_params(params, fields), dict(path or {}))
+
+
+def PdObserver(params: Optional[Mapping[str, Any]] = None, **fields: Any):
+    """Seed 000 Eq. 2, one axis: f = m (r_d2 - k_p e - k_d e_d1) + d_hat, e = q - r; mass [kg],
+    k_p [1/s^2], k_d [1/s], observer {...} (Eq. 3). step(q [m], r [m], period [s], r_d1=[m/s],
+    r_d2=[m/s^2]) -> status, .force [N], .error, .velocity, .disturbance; replay(period, q=, r=,
+    r_d1=, r_d2=) -> force, error, velocity, disturbance, status. The observer sees the force of
+    the previous step and the backward-difference velocity."""
+    return _core.rt.PdObserver(_params(params, fields))

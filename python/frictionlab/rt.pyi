@@ -58,3 +58,36 @@ class _SmcContouring:
 
 def SmcContouring(params: Optional[Mapping[str, Any]] = ..., path: Optional[Mapping[str, Any]] = ...,
                   **fields: Any) -> _SmcContouring: ...
+
+class _FeedDriveController:
+    force: Tuple[float, float]
+    """f = f_c + f_f + f_d of the last step, per axis [N]"""
+    signals: Dict[str, float]
+    """r_x, r_y [m], e_tm, e_nm, e_tr, e_nr [m], S_t, S_n [m/s], K_c_t, K_c_n [1/s], f_c_x, f_c_y,
+    f_f_x, f_f_y, f_d_x, f_d_y [N], v_meas_x, v_meas_y [m/s], t_shift [s], status"""
+    def step(self, t: float, q_x: float, q_y: float, period: float) -> int:
+        """Measured positions q_x, q_y [m] at time t [s], period [s]; returns the status."""
+    def reset(self) -> None: ...
+    def replay(self, period: float, *, q_x: npt.ArrayLike, q_y: npt.ArrayLike, t: npt.ArrayLike = ...) -> _Arrays:
+        """Arrays t [s] (default k * period), q_x, q_y [m]; returns f_x, f_y [N] and the signals."""
+
+def FeedDriveController(params: Optional[Mapping[str, Any]] = ..., path: Optional[Mapping[str, Any]] = ...,
+                        **fields: Any) -> _FeedDriveController: ...
+
+class _PdObserver:
+    force: float
+    """f [N] of the last step"""
+    error: float
+    """e = q - r [m]"""
+    velocity: float
+    """backward-difference velocity [m/s]"""
+    disturbance: float
+    """d_hat [N]"""
+    def step(self, q: float, r: float, period: float, *, r_d1: float = ..., r_d2: float = ...) -> int:
+        """Measured q [m], reference r [m], r_d1 [m/s], r_d2 [m/s^2], period [s]; returns the status."""
+    def reset(self) -> None: ...
+    def replay(self, period: float, *, q: npt.ArrayLike, r: npt.ArrayLike = ..., r_d1: npt.ArrayLike = ...,
+               r_d2: npt.ArrayLike = ...) -> _Arrays:
+        """Returns force [N], error [m], velocity [m/s], disturbance [N], status per sample."""
+
+def PdObserver(params: Optional[Mapping[str, Any]] = ..., **fields: Any) -> _PdObserver: ...

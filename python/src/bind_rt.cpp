@@ -17,6 +17,8 @@
 #include "arrays.hpp"
 #include "bindings.hpp"
 #include "frictionlab/control/dahl_compensator.hpp"
+#include "frictionlab/control/feed_drive_controller.hpp"
+#include "frictionlab/control/pd_observer.hpp"
 #include "frictionlab/control/pid.hpp"
 #include "frictionlab/control/smc_contouring.hpp"
 #include "frictionlab/control/static_compensator.hpp"
@@ -313,6 +315,90 @@ struct Smc {
   }
 };
 
+// ---- the seed 000 feed-drive controller stack (Eq. 5: f = f_c + f_f + f_d) ----------------------
+// Input: the measured positions (what the loop's sensor gave the controller) at time t; output:
+// the force command f_x, f_y [N] and the stack's signals (FeedDriveSignals, the trace's columns).
+struct FeedDrive {
+  control::FeedDriveController c;
+  std::array<double, 2> force{0.0, 0.0};
+  int step(double t, double q_x, double q_y, double period) {
+    check_period(period);
+    control::FeedDriveController::InputVector u = control::FeedDriveController::InputVector::Zero();
+    const Status st = c.step({q_x, q_y}, t, period, u);
+    force = {u(0), u(1)};
+    return static_cast<int>(st);
+  }
+  py::dict signals() const {
+    std::array<double, control::FeedDriveController::kSignals.size()> v{};
+    c.signal_values(v);
+    py::dict d;
+    for (std::size_t i = 0; i < v.size(); ++i) d[py::str(std::string(c.kSignals[i].name))] = v[i];
+    return d;
+  }
+  // Arrays t [s] (default k * period), q_x, q_y [m]; returns f_x, f_y and every signal per sample
+  // ("status" is the step's own Status, which the stack also logs).
+  py::dict replay(double period, const py::kwargs& kw) {
+    check_period(period);
+    const Inputs in = gather(kw, {"t", "q_x", "q_y"}, {"q_x", "q_y"}, "FeedDriveController");
+    constexpr std::size_t ns = control::FeedDriveController::kSignals.size();
+    std::vector<std::string> names{"f_x", "f_y"};
+    for (const auto& s : control::FeedDriveController::kSignals) names.emplace_back(s.name);
+    const std::size_t status_col = names.size() - 1;  // the stack's last signal is its status
+    Outputs out(names, in.n);
+    const bool has_t = kw.contains("t");
+    {
+      py::gil_scoped_release nogil;
+      std::array<double, ns> v{};
+      control::FeedDriveController::InputVector u = control::FeedDriveController::InputVector::Zero();
+      bool failed = false;
+      for (std::size_t k = 0; k < in.n; ++k) {
+        const double t = has_t ? in[0][k] : static_cast<double>(k) * period;
+        const Status st = failed ? Status::kInvalidInput : c.step({in[1][k], in[2][k]}, t, period, u);
+        failed = failed || !ok(st);
+        c.signal_values(v);
+        out.data[0][k] = u(0);
+        out.data[1][k] = u(1);
+        for (std::size_t i = 0; i < ns; ++i) out.data[2 + i][k] = v[i];
+        if (failed)
+          for (std::size_t i = 0; i < status_col; ++i) out.data[i][k] = std::numeric_limits<double>::quiet_NaN();
+        out.data[status_col][k] = static_cast<double>(static_cast<int>(st));
+      }
+      force = {u(0), u(1)};
+    }
+    return out.dict();
+  }
+};
+
+// ---- PD position control + disturbance observer (seed 000 Eq. 2), one axis ---------------------
+struct Pd {
+  control::PdObserver pd;
+  double force = 0.0;
+  int step(double q, double r, double period, double r_d1, double r_d2) {
+    check_period(period);
+    return static_cast<int>(pd.step(q, r, r_d1, r_d2, period, force));
+  }
+  // Arrays q [m] (measured), r [m], r_d1 [m/s], r_d2 [m/s^2] (absent: zeros); returns force [N],
+  // error [m], velocity [m/s], disturbance [N] and status per sample.
+  py::dict replay(double period, const py::kwargs& kw) {
+    check_period(period);
+    const Inputs in = gather(kw, {"q", "r", "r_d1", "r_d2"}, {"q"}, "PdObserver");
+    Outputs out({"force", "error", "velocity", "disturbance", "status"}, in.n);
+    {
+      py::gil_scoped_release nogil;
+      bool failed = false;
+      for (std::size_t k = 0; k < in.n; ++k) {
+        const Status st = failed ? Status::kInvalidInput : pd.step(in[0][k], in[1][k], in[2][k], in[3][k], period, force);
+        failed = failed || !ok(st);
+        const auto& s = pd.state();
+        const double v[4] = {s.force, s.error, s.velocity, pd.observer().disturbance()};
+        for (std::size_t i = 0; i < 4; ++i) out.data[i][k] = failed ? std::numeric_limits<double>::quiet_NaN() : v[i];
+        out.data[4][k] = static_cast<double>(static_cast<int>(st));
+      }
+    }
+    return out.dict();
+  }
+};
+
 }  // namespace
 
 void bind_rt(py::module_& m) {
@@ -333,6 +419,41 @@ void bind_rt(py::module_& m) {
       .def("reset", [](Smc& w) { w.smc.reset(); w.force.setZero(); })
       .def_property_readonly("force", [](const Smc& w) { return std::make_pair(w.force(0), w.force(1)); }, "f_c [N]")
       .def_property_readonly("state", &Smc::state);
+
+  py::class_<FeedDrive>(m, "FeedDriveController",
+                        "Seed 000 Sec. III stack (control/feed_drive_controller.hpp): SMC/ASMC + Eq. 4 + observer.")
+      .def(py::init([](py::handle params, py::handle path) {
+             auto p = read_fields<control::FeedDriveControllerParams>(params, "frictionlab.rt.FeedDriveController");
+             auto q = read_fields<path::PathParams>(path, "frictionlab.rt.FeedDriveController.path");
+             return FeedDrive{control::FeedDriveController(p, q)};
+           }),
+           py::arg("params"), py::arg("path"))
+      .def("step", &FeedDrive::step, py::arg("t"), py::arg("q_x"), py::arg("q_y"), py::arg("period"),
+           "One period: measured positions q_x, q_y [m] at time t [s]; returns the status; .force [N].")
+      .def("replay", &FeedDrive::replay, py::arg("period"),
+           "Steps over arrays t [s] (default k * period), q_x, q_y [m]; returns f_x, f_y [N] and the stack's "
+           "signals per sample.")
+      .def("reset", [](FeedDrive& w) { w.c.reset(); w.force = {0.0, 0.0}; })
+      .def_property_readonly("force", [](const FeedDrive& w) { return std::make_pair(w.force[0], w.force[1]); },
+                             "f = f_c + f_f + f_d [N]")
+      .def_property_readonly("signals", &FeedDrive::signals);
+
+  py::class_<Pd>(m, "PdObserver", "Seed 000 Eq. 2: PD position control + disturbance observer, one axis.")
+      .def(py::init([](py::handle params) {
+             return Pd{control::PdObserver(read_fields<control::PdObserverParams>(params, "frictionlab.rt.PdObserver"))};
+           }),
+           py::arg("params"))
+      .def("step", &Pd::step, py::arg("q"), py::arg("r"), py::arg("period"), py::kw_only(), py::arg("r_d1") = 0.0,
+           py::arg("r_d2") = 0.0,
+           "One period: measured position q [m], reference r [m], r_d1 [m/s], r_d2 [m/s^2]; returns the status.")
+      .def("replay", &Pd::replay, py::arg("period"),
+           "Steps over arrays q [m], r [m], r_d1 [m/s], r_d2 [m/s^2]; returns force, error, velocity, disturbance, "
+           "status per sample.")
+      .def("reset", [](Pd& w) { w.pd.reset(); w.force = 0.0; })
+      .def_property_readonly("force", [](const Pd& w) { return w.force; }, "f [N] of the last step")
+      .def_property_readonly("error", [](const Pd& w) { return w.pd.state().error; }, "e = q - r [m]")
+      .def_property_readonly("velocity", [](const Pd& w) { return w.pd.state().velocity; }, "backward difference [m/s]")
+      .def_property_readonly("disturbance", [](const Pd& w) { return w.pd.observer().disturbance(); }, "d_hat [N]");
 
   m.def("status_name", [](int s) { return std::string(to_string(static_cast<Status>(s))); }, py::arg("status"));
 
