@@ -36,10 +36,36 @@ install(TARGETS frictionlab_python LIBRARY DESTINATION ${FRICTIONLAB_PYTHON_SITE
 install(FILES ${FRICTIONLAB_PY_FILES} DESTINATION ${FRICTIONLAB_PYTHON_SITE}/frictionlab COMPONENT python
         EXCLUDE_FROM_ALL)
 
+# Under ASan (the sanitize preset's CMAKE_CXX_FLAGS; the module is opt-in there, docs/python.md):
+# the module links the sanitizer runtimes like the executables do, and pytest runs Debian's
+# uninstrumented interpreter with the ASan runtime preloaded (it must come first), then
+# libstdc++ (python3 does not link it, and ASan's __cxa_throw interceptor resolves the real one
+# at start-up: without it the first C++ exception aborts, google/sanitizers#934), and leak
+# detection off (CPython keeps its interned objects until exit by design).
+set(pytest_sanitizer_env "")
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=[^ ]*address")
+  separate_arguments(frictionlab_san_link NATIVE_COMMAND "${CMAKE_SHARED_LINKER_FLAGS}")
+  target_link_options(frictionlab_python PRIVATE ${frictionlab_san_link})
+  set(frictionlab_preload "")
+  foreach(lib libasan.so libstdc++.so)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=${lib}
+                    OUTPUT_VARIABLE path OUTPUT_STRIP_TRAILING_WHITESPACE)
+    if(NOT IS_ABSOLUTE "${path}" OR NOT EXISTS "${path}")
+      message(FATAL_ERROR "FRICTIONLAB_BUILD_PYTHON under ASan: ${CMAKE_CXX_COMPILER} -print-file-name=${lib} "
+                          "gave '${path}', not a file")
+    endif()
+    string(APPEND frictionlab_preload " ${path}")
+  endforeach()
+  string(STRIP "${frictionlab_preload}" frictionlab_preload)
+  set(pytest_sanitizer_env "LD_PRELOAD=${frictionlab_preload}"
+      ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 FRICTIONLAB_SANITIZED=1)
+endif()
+
 if(FRICTIONLAB_BUILD_TESTS)
   # pytest exits 5 when it collects nothing: scripts/run_pytest.sh turns that into a failure.
   set(pytest_env PYTHONPATH=${PROJECT_BINARY_DIR}/python FRICTIONLAB_CLI=$<TARGET_FILE:frictionlab_cli>
-      FRICTIONLAB_SOURCE_DIR=${PROJECT_SOURCE_DIR} FRICTIONLAB_BUILD_DIR=${PROJECT_BINARY_DIR} MPLBACKEND=Agg PYTHONDONTWRITEBYTECODE=1)
+      FRICTIONLAB_SOURCE_DIR=${PROJECT_SOURCE_DIR} FRICTIONLAB_BUILD_DIR=${PROJECT_BINARY_DIR} MPLBACKEND=Agg PYTHONDONTWRITEBYTECODE=1
+      ${pytest_sanitizer_env})
   add_test(NAME python_pytest
            COMMAND ${CMAKE_COMMAND} -E env ${pytest_env} ${CMAKE_CURRENT_SOURCE_DIR}/run_pytest.sh ${Python_EXECUTABLE}
                    ${CMAKE_CURRENT_SOURCE_DIR}/tests

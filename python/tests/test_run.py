@@ -5,6 +5,7 @@ import filecmp
 import gc
 import json
 import math
+import os
 import pathlib
 import subprocess
 import threading
@@ -96,6 +97,8 @@ def _rss_kb():
     raise RuntimeError("no VmRSS")
 
 
+@pytest.mark.skipif(os.environ.get("FRICTIONLAB_SANITIZED") == "1",
+                    reason="ASan keeps freed memory in its quarantine by design; the release build checks this")
 def test_200_runs_do_not_grow_memory():
     sets = {"loop.duration": 0.05}
     for _ in range(20):  # warm up allocator pools
