@@ -24,6 +24,7 @@ struct RunArgs {
   std::vector<std::string> sets;
   std::string out = "out/run";
   bool quiet = false;
+  bool in_memory = false;
 };
 
 std::string command_line(const RunArgs& a) {
@@ -39,10 +40,19 @@ int run_scenario(const RunArgs& a) {
   const OutputLock lock(out);
   for (const char* f : {"trace.csv", "summary.json", "manifest.json"}) check_replaceable(out / f);  // refused now, not later
   if (!a.quiet) std::cerr << fmt::format("running {} ({})\n", s.source, s.kind);
-  scenario::Outcome o = scenario::run(s);
+  scenario::RunOptions ro;
+  if (!a.in_memory) ro.stream_trace = out / "trace.csv";  // written while the loop runs, renamed below
+  scenario::Outcome o = scenario::run(s, ro);
   remove_manifest(out);  // the folder holds no consistent set until this run's manifest is written
   std::vector<fs::path> written;
-  o.trace.write_csv((out / "trace.csv").string());
+  if (o.trace.streaming()) {
+    if (!a.quiet && o.trace.stride() > 1)
+      std::cerr << fmt::format("figures: one row in {} of the {} recorded ({} held in memory)\n", o.trace.stride(),
+                               o.trace.recorded(), o.trace.rows());
+    o.trace.commit_stream();  // the rows before a divergence are all finite: kept, as in memory
+  } else {
+    o.trace.write_csv((out / "trace.csv").string());
+  }
   written.emplace_back("trace.csv");
   nlohmann::json j = scenario::run_record(s, o);
   j["version"] = kVersion;
@@ -84,6 +94,18 @@ Command add_run(CLI::App& app) {
   run->add_option("--set", args->sets, "override a field: a.b.c=value (repeatable)");
   run->add_option("--out", args->out, "output folder")->capture_default_str();
   run->add_flag("--quiet", args->quiet, "no progress messages");
+  run->add_flag("--trace-in-memory", args->in_memory,
+                "keep the whole trace in memory and write it after the run (the route before streaming; "
+                "loop.limits.trace_mb then bounds the whole trace)");
+  run->footer(fmt::format(
+      "Memory: the trace is streamed to out/trace.csv.tmp.* while the loop runs (1 MiB buffer) and renamed to "
+      "trace.csv when the run ends (a diverged run's finite rows included; on an error or a signal the "
+      "temporary file is removed). Metrics are computed online at every control period, so peak memory does "
+      "not grow with loop.duration. Figures are drawn from at most {} rows held in memory: every row of a "
+      "shorter trace, else every 2nd, 4th, ... row. loop.limits.trace_mb counts only the rows held in memory; "
+      "loop.limits.steps still bounds the run's time. feeddrive_ident and presliding_ident keep their "
+      "(small) trace in memory.",
+      sim::kDefaultHeldRows));
   return {run, [args] { return run_scenario(*args); }};
 }
 

@@ -413,9 +413,16 @@ std::string describe_kind(const std::string& kind) {
   return out;
 }
 
+Outcome new_outcome(const RunOptions& options) {
+  Outcome o;
+  if (!options.stream_trace.empty()) o.trace.stream_to(options.stream_trace, options.held_rows);
+  return o;
+}
+
 Outcome run(const Scenario& s, const RunOptions& options) {
   Outcome o = s.run(options);
   if (o.run.ok) metrics::check_declared(s.kind, s.metrics, o.metrics);
+  else o.metrics = {};  // partial values of a run that stopped are no results
   return o;
 }
 

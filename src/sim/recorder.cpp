@@ -3,6 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -58,7 +61,36 @@ void give(std::vector<double>&& v) noexcept {
   }
 }
 
+// One CSV row: full double precision (round trip); a non-finite value is an empty cell, never
+// "nan"/"inf" (simulate() stops a run before recording one; this keeps any other producer's file
+// free of them too).
+void append_row(std::string& out, std::span<const double> values) {
+  for (std::size_t c = 0; c < values.size(); ++c) {
+    if (c) out += ',';
+    if (std::isfinite(values[c])) fmt::format_to(std::back_inserter(out), "{}", values[c]);
+  }
+  out += '\n';
+}
+
 }  // namespace
+
+struct Recorder::Stream {
+  explicit Stream(const std::filesystem::path& target, std::size_t held) : file(target), held_rows(held) {
+    buffer.reserve(kStreamBufferBytes + 4096);
+  }
+  void flush() {
+    file.write(buffer);
+    bytes += buffer.size();
+    buffer.clear();
+  }
+  WriteScope scope;  // SIGINT/SIGTERM set a flag while the temporary file exists (push() stops)
+  TempFile file;
+  std::string buffer;
+  std::size_t held_rows;
+  std::size_t stride = 1, recorded = 0;
+  std::uintmax_t bytes = 0;
+  bool header = false;
+};
 
 std::size_t set_trace_pool_limit(std::size_t bytes) {
   if (ColumnPool::gone) return 0;
@@ -84,6 +116,7 @@ Recorder& Recorder::operator=(Recorder&& other) noexcept {
     names_ = std::move(other.names_);
     units_ = std::move(other.units_);
     data_ = std::move(other.data_);
+    stream_ = std::move(other.stream_);
     other.names_.clear();
     other.units_.clear();
     other.data_.clear();
@@ -92,6 +125,7 @@ Recorder& Recorder::operator=(Recorder&& other) noexcept {
 }
 
 void Recorder::release() noexcept {
+  stream_.reset();  // an uncommitted stream's temporary file is removed
   for (auto& c : data_) give(std::move(c));
   data_.clear();
   names_.clear();
@@ -108,6 +142,7 @@ int Recorder::add(std::string_view name, std::string_view unit) {
 }
 
 void Recorder::reserve(std::size_t rows) {
+  rows = std::min(rows, held_row_limit());
   for (auto& c : data_) {
     if (c.capacity() >= rows) continue;
     if (c.empty()) {
@@ -124,8 +159,58 @@ void Recorder::reserve(std::size_t rows) {
 void Recorder::push(std::span<const double> values) {
   if (values.size() != data_.size())
     throw InvalidParameter(fmt::format("recorder: row of {} values for {} columns", values.size(), data_.size()));
+  if (!stream_) {
+    hold(values);
+    return;
+  }
+  Stream& st = *stream_;
+  if (!st.header) {
+    append_header(st.buffer);
+    st.header = true;
+  }
+  append_row(st.buffer, values);
+  if (st.buffer.size() >= kStreamBufferBytes) st.flush();
+  if (interrupted()) throw_if_interrupted("recording " + st.file.target().string());
+  if (st.recorded++ % st.stride != 0) return;
+  hold(values);
+  if (rows() < st.held_rows) return;
+  // Full: keep rows 0, 2s, 4s, ... of the recorded rows (every other held row), stride 2s.
+  for (auto& c : data_) {
+    for (std::size_t i = 0; 2 * i < c.size(); ++i) c[i] = c[2 * i];
+    c.resize((c.size() + 1) / 2);
+  }
+  st.stride *= 2;
+}
+
+void Recorder::hold(std::span<const double> values) {
   for (std::size_t i = 0; i < values.size(); ++i) data_[i].push_back(values[i]);
 }
+
+void Recorder::stream_to(const std::filesystem::path& target, std::size_t held_rows) {
+  if (held_rows < 2 || held_rows % 2 != 0)
+    throw std::logic_error(fmt::format("recorder: held_rows must be even and >= 2, got {}", held_rows));
+  if (rows() > 0 || stream_) throw std::logic_error("recorder: stream_to() after rows were recorded");
+  check_replaceable(target);
+  stream_ = std::make_shared<Stream>(target, held_rows);
+}
+
+void Recorder::commit_stream() {
+  if (!stream_) throw std::logic_error("recorder: commit_stream() without stream_to()");
+  Stream& st = *stream_;
+  if (!st.header) {
+    append_header(st.buffer);
+    st.header = true;
+  }
+  st.flush();
+  st.file.commit(st.bytes);
+  stream_.reset();
+}
+
+std::size_t Recorder::held_row_limit() const noexcept {
+  return stream_ ? stream_->held_rows : std::numeric_limits<std::size_t>::max();
+}
+std::size_t Recorder::recorded() const noexcept { return stream_ ? stream_->recorded : rows(); }
+std::size_t Recorder::stride() const noexcept { return stream_ ? stream_->stride : 1; }
 
 int Recorder::index(std::string_view name) const noexcept {
   for (std::size_t i = 0; i < names_.size(); ++i)
@@ -145,22 +230,25 @@ const std::vector<double>& Recorder::column(std::string_view name) const {
 
 void Recorder::write_csv(const std::string& path) const { write_file_atomic(path, csv_text()); }
 
-std::string Recorder::csv_text() const {
-  std::string out;
-  out.reserve((rows() + 1) * columns() * 16);
+void Recorder::append_header(std::string& out) const {
   for (std::size_t c = 0; c < names_.size(); ++c) {
     if (c) out += ',';
     out += units_[c].empty() ? names_[c] : fmt::format("{} [{}]", names_[c], units_[c]);
   }
   out += '\n';
+}
+
+std::string Recorder::csv_text() const {
+  if (stream_)
+    throw std::logic_error("recorder: the trace is streamed to " + stream_->file.target().string() +
+                           "; the rows held in memory are a decimated copy");
+  std::string out;
+  out.reserve((rows() + 1) * columns() * 16);
+  append_header(out);
+  std::vector<double> row(columns());
   for (std::size_t r = 0; r < rows(); ++r) {
-    for (std::size_t c = 0; c < names_.size(); ++c) {
-      if (c) out += ',';
-      // A non-finite value is written as an empty cell, never as "nan"/"inf" (simulate() stops a
-      // run before recording one; this keeps any other producer's file free of them too).
-      if (std::isfinite(data_[c][r])) fmt::format_to(std::back_inserter(out), "{}", data_[c][r]);
-    }
-    out += '\n';
+    for (std::size_t c = 0; c < names_.size(); ++c) row[c] = data_[c][r];
+    append_row(out, row);
   }
   return out;
 }

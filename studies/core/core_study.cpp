@@ -147,8 +147,8 @@ class OnlineMetrics {
   metrics::Integral input_, friction_;
 };
 
-scenario::Outcome run_mass_pid(const MassPidConfig& c, const scenario::RunOptions&) {
-  scenario::Outcome o;
+scenario::Outcome run_mass_pid(const MassPidConfig& c, const scenario::RunOptions& ro) {
+  scenario::Outcome o = scenario::new_outcome(ro);
   const plant::Inertia plant(c.plant);
   MassPidController ctrl(c);
   OnlineMetrics online;

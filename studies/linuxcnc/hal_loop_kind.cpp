@@ -168,7 +168,7 @@ constexpr SignalInfo kTime{"t", "s"}, kCommand{"command", "u"}, kFeedback{"feedb
 constexpr std::array kSignals{kTime, kCommand, kFeedback, kOutput, kEstimate, kEstimateStd, kFriction, kDrive, kStatus};
 
 scenario::Outcome run_hal_loop(const HalLoopConfig& c, const scenario::RunOptions& ro) {
-  scenario::Outcome o;
+  scenario::Outcome o = scenario::new_outcome(ro);
   if (ro.keep_trace) {
     for (const auto& s : kSignals) o.trace.add(s.name, s.unit);
     o.trace.reserve(static_cast<std::size_t>(c.thread.samples));

@@ -191,14 +191,14 @@ class OnlineMetrics {
   double prev_fcx_ = 0.0, prev_fcy_ = 0.0, gain_t_ = 0.0, gain_n_ = 0.0;
 };
 
-scenario::Outcome run_feeddrive(const FeedDriveConfig& cfg, const scenario::RunOptions&) {
+scenario::Outcome run_feeddrive(const FeedDriveConfig& cfg, const scenario::RunOptions& ro) {
   FeedDriveConfig c = cfg;
   if (c.start_on_path) {
     const auto r0 = path::evaluate(c.reference, 0.0);
     c.plant.x.initial_position = r0.r.x();
     c.plant.y.initial_position = r0.r.y();
   }
-  scenario::Outcome o;
+  scenario::Outcome o = scenario::new_outcome(ro);
   const plant::FeedDrive plant(c.plant);
   control::FeedDriveController ctrl(c.controller, c.reference);
   OnlineMetrics online(c);

@@ -109,7 +109,7 @@ template <class Plant, class PlantParams, class Compensator>
 scenario::Outcome simulate_stack(const Plant& plant, const Config<PlantParams>& c, Compensator compensator,
                                  const scenario::RunOptions& o) {
   control::CompensatedPid<Compensator> stack(c.control, std::move(compensator));
-  scenario::Outcome out;
+  scenario::Outcome out = scenario::new_outcome(o);
   OnlineMetrics online(c.metrics);
   out.run = sim::simulate(plant, stack, c.loop, &out.trace, online);
   online.set(out);

@@ -13,6 +13,7 @@
 // (scenario/kind.hpp: register_kind, register_builtin_file); the frictionlab command line
 // registers the paper studies' kinds and files (studies/) in its main.
 #include <cstddef>
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <span>
@@ -33,15 +34,31 @@ namespace frictionlab::scenario {
 struct Outcome {
   sim::RunResult run;                                    // ok, or why it stopped
   sim::Recorder trace;                                   // every recorded signal
-  metrics::MetricValues metrics;                         // the kind's declared metrics (none if it failed)
+  metrics::MetricValues metrics;                         // the kind's declared metrics (none if it failed: run() clears them)
   std::vector<std::pair<std::string, report::Figure>> figures;  // main-signal plots: stem, figure
 };
 
 // Options a run takes from the command line or the study runner, not from the file.
+//
+// stream_trace: when set, the trace goes to that file while the run goes on (sim::Recorder::
+// stream_to, bounded memory) instead of being kept: the kinds built on sim::simulate (mass_pid,
+// ekbf_rig, ekbf_sim, feeddrive) and hal_loop make their Outcome with new_outcome(), whose trace
+// streams; Outcome::trace then holds at most held_rows rows (decimated, for figures) and the
+// caller commits the file with Outcome::trace.commit_stream() (or drops the Outcome to remove it).
+// Their metrics are computed online at every control period, so they do not depend on it. The
+// identification kinds (feeddrive_ident, presliding_ident) keep their trace in memory (their
+// metrics are fits over the whole experiment, whose data they hold anyway): their trace is not
+// streaming, and the caller writes it with write_csv() as before.
 struct RunOptions {
   bool keep_trace = true;  // false: the run may skip recording signals it doesn't need for metrics
   bool figures = true;     // false: leave Outcome::figures empty (a study whose report draws its own)
+  std::filesystem::path stream_trace;          // empty: the trace is kept in memory
+  std::size_t held_rows = sim::kDefaultHeldRows;  // rows a streamed trace holds for figures
 };
+
+// An empty Outcome whose trace streams to options.stream_trace when that is set (throws like
+// sim::Recorder::stream_to). A kind's run function starts from it.
+Outcome new_outcome(const RunOptions& options);
 
 // A loaded, validated scenario, ready to run.
 struct Scenario {
@@ -83,12 +100,14 @@ class ParsedText {
 };
 
 // Runs a loaded scenario and checks that a successful run produced exactly the kind's declared
-// metrics (std::logic_error otherwise: a bug in the kind, not in the input).
+// metrics (std::logic_error otherwise: a bug in the kind, not in the input). A failed run has no
+// metrics: what a kind computed before it stopped is dropped.
 Outcome run(const Scenario& s, const RunOptions& options = {});
 
 // The JSON record of one run, written both as a run's summary.json and, per case, in a study's
 // results.json: scenario, kind, overrides, seed, ok, message and failure_time_s (when it
-// failed), samples, metrics (null where not finite) and every parameter used.
+// failed), samples, metrics (null where not finite; an empty object {} for a failed run, which
+// has none) and every parameter used.
 nlohmann::json run_record(const Scenario& s, const Outcome& o);
 nlohmann::json metrics_json(const metrics::MetricValues& values);
 

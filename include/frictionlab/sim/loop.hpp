@@ -50,8 +50,10 @@ inline std::string force_column(std::string_view contact_name) { return std::str
 // What one run may cost, checked before it starts (LoopParams::relations and simulate()), so that
 // a typo such as duration = 1e9 or control_period = 1e-12 is refused with the keys named instead
 // of running for days or exhausting memory. Raise a limit with e.g. --set loop.limits.steps=1e10
-// (or .inf for no limit). The trace is kept in memory (not streamed to disk): its size is
-// rows (duration / max(control_period, record_period)) × columns × 8 bytes.
+// (or .inf for no limit). steps bounds the time a run takes. trace_mb bounds the trace's memory:
+// a trace kept in memory takes rows (duration / max(control_period, record_period)) × columns × 8
+// bytes; a streamed trace (Recorder::stream_to, `frictionlab run`) holds at most
+// Recorder::held_row_limit() rows whatever the run's length, and only those count.
 struct RunLimits {
   double steps = 1e8;      // control periods × integrator sub-steps per period (cvode: periods)
   double trace_mb = 1024;  // [MiB] memory of the recorded trace
@@ -114,21 +116,26 @@ struct LoopParams {
   }
 };
 
-// The memory the trace of a run with `columns` signals takes [bytes].
-inline double trace_bytes(const LoopParams& lp, std::size_t columns) {
+// The memory the trace of a run with `columns` signals takes [bytes] when the recorder holds at
+// most `held_rows` rows (a streaming recorder's held_row_limit(); no limit by default).
+inline double trace_bytes(const LoopParams& lp, std::size_t columns,
+                          std::size_t held_rows = std::numeric_limits<std::size_t>::max()) {
   const double every = lp.record_period > 0.0 ? std::max(1.0, std::round(lp.record_period / lp.control_period)) : 1.0;
-  return (std::floor(lp.periods() / every) + 2.0) * static_cast<double>(columns) * sizeof(double);
+  const double rows = std::min(std::floor(lp.periods() / every) + 2.0, static_cast<double>(held_rows));
+  return rows * static_cast<double>(columns) * sizeof(double);
 }
 
 // Throws InvalidParameter naming the keys when a run exceeds loop.limits (relations() checks the
-// steps at load time; this also checks the trace once its columns are known).
-inline void check_cost(const LoopParams& lp, std::size_t columns) {
+// steps at load time; this also checks the trace once its columns are known, counting only the
+// rows the recorder holds in memory).
+inline void check_cost(const LoopParams& lp, std::size_t columns,
+                       std::size_t held_rows = std::numeric_limits<std::size_t>::max()) {
   if (!(lp.steps() <= lp.limits.steps))
     throw InvalidParameter(fmt::format(
         "loop.duration / loop.control_period x loop.integrator.substeps = {:.3g} plant sub-steps, more than "
         "loop.limits.steps = {:.3g}; shorten the run or raise loop.limits.steps",
         lp.steps(), lp.limits.steps));
-  const double mib = trace_bytes(lp, columns) / (1024.0 * 1024.0);
+  const double mib = trace_bytes(lp, columns, held_rows) / (1024.0 * 1024.0);
   if (!(mib <= lp.limits.trace_mb))
     throw InvalidParameter(fmt::format(
         "loop.duration = {} s recorded every {} s ({} signals) needs {:.4g} MiB of trace, more than "
@@ -182,7 +189,8 @@ RunResult simulate(const Plant& plant, Controller& controller, const LoopParams&
   for (int i = 0; i < NY; ++i) sensors.emplace_back(lp.sensor, lp.seed + 0x9E3779B97F4A7C15ull * (i + 1));
 
   const std::span<const SignalInfo> ctrl_signals = controller.signals();
-  check_cost(lp, recorder ? 1 + NX + NU + NY + NC + ctrl_signals.size() : 0);
+  check_cost(lp, recorder ? 1 + NX + NU + NY + NC + ctrl_signals.size() : 0,
+             recorder ? recorder->held_row_limit() : 0);
   const double T = lp.control_period;
   const auto samples = static_cast<std::size_t>(std::llround(lp.duration / T));
   const std::size_t every = lp.record_period > 0.0

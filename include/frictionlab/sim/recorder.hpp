@@ -12,7 +12,23 @@
 // glibc behaviour above its mmap/trim thresholds). The pool keeps at most trace_pool_limit()
 // bytes per thread (set_trace_pool_limit(0) turns it off for this thread: every run then pays a
 // fresh allocation, as the benchmarks' "fresh" variants measure). Results never depend on it.
+//
+// Streaming (memory independent of a run's length): stream_to(target) before the first row makes
+// every row go, as it is pushed, through a bounded buffer (kStreamBufferBytes) into a temporary
+// file beside `target` (io/files.hpp TempFile) instead of being kept. commit_stream() writes the
+// rest, checks the size and renames the file to `target`: the bytes are exactly those write_csv()
+// of the same rows would write. A streaming recorder destroyed without commit_stream() removes
+// its temporary file (a failed write, an exception, SIGINT/SIGTERM: push() throws Interrupted at
+// the next row once one arrived; the stream holds a WriteScope while it lives).
+// While streaming, the columns hold a decimated copy of the rows, for figures: every row while at
+// most `held_rows` were recorded; when the held rows reach `held_rows`, every other one is
+// dropped and the stride doubles (so the columns hold rows 0, s, 2s, ... of the recorded rows,
+// s = stride() a power of two, at most `held_rows` of them). rows() and column() see the held
+// rows; recorded() counts every row pushed. csv_text()/write_csv() refuse a streaming recorder
+// (its held rows are not the trace).
 #include <cstddef>
+#include <filesystem>
+#include <memory>
 #include <span>
 #include <string>
 #include <string_view>
@@ -29,6 +45,11 @@ std::size_t trace_pool_limit() noexcept;
 // Bytes of column memory this thread's pool holds now.
 std::size_t trace_pool_bytes() noexcept;
 
+// The write buffer of a streaming recorder [bytes]: rows are written to the file when it fills.
+inline constexpr std::size_t kStreamBufferBytes = std::size_t{1} << 20;
+// Rows a streaming recorder holds for figures by default (see stream_to).
+inline constexpr std::size_t kDefaultHeldRows = std::size_t{1} << 15;
+
 class Recorder {
  public:
   Recorder() = default;
@@ -44,10 +65,28 @@ class Recorder {
   void reserve(std::size_t rows);
   // Empties the recorder (no columns, no rows) and gives its column memory to this thread's pool.
   void release() noexcept;
-  // Appends one row; values.size() must equal columns().
+  // Appends one row; values.size() must equal columns(). While streaming it may throw
+  // std::runtime_error (the file cannot be written) or Interrupted.
   void push(std::span<const double> values);
 
+  // Streams the rows to `target` (see the header comment); before the first row. held_rows is
+  // even and >= 2. Throws OutputRefused (io/files.hpp) when target cannot be replaced,
+  // std::runtime_error when the temporary file cannot be created.
+  void stream_to(const std::filesystem::path& target, std::size_t held_rows = kDefaultHeldRows);
+  // Writes the buffered rows (and the header, when no row was pushed), checks and renames the file
+  // to its target; the recorder keeps its held rows and is no longer streaming. Throws like
+  // io/files.hpp TempFile::commit (the temporary file is then removed).
+  void commit_stream();
+  bool streaming() const noexcept { return stream_ != nullptr; }
+  // The most rows the columns will hold: held_rows while streaming, otherwise no limit.
+  std::size_t held_row_limit() const noexcept;
+  // Every row pushed (rows() when not streaming), and the stride of the held rows (1 when not
+  // streaming).
+  std::size_t recorded() const noexcept;
+  std::size_t stride() const noexcept;
+
   std::size_t columns() const noexcept { return names_.size(); }
+  // Rows held in the columns.
   std::size_t rows() const noexcept { return data_.empty() ? 0 : data_.front().size(); }
   const std::vector<std::string>& names() const noexcept { return names_; }
   const std::vector<std::string>& units() const noexcept { return units_; }
@@ -59,12 +98,16 @@ class Recorder {
   bool has(std::string_view name) const noexcept { return index(name) >= 0; }
 
   // CSV with a header "name [unit]"; full double precision (round trip); a non-finite value is
-  // an empty cell.
+  // an empty cell. std::logic_error while streaming.
   void write_csv(const std::string& path) const;
   // The same CSV text, in memory.
   std::string csv_text() const;
 
  private:
+  struct Stream;
+  void append_header(std::string& out) const;
+  void hold(std::span<const double> values);
+  std::shared_ptr<Stream> stream_;  // copies of a streaming recorder share its file
   std::vector<std::string> names_;
   std::vector<std::string> units_;
   std::vector<std::vector<double>> data_;
