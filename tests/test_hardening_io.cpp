@@ -336,6 +336,8 @@ TEST(HardeningIo, DivergedRunExitsOneAndClaimsNoSuccess) {
   EXPECT_EQ(r.out.find("rms_error_rad"), std::string::npos) << "metrics printed for a failed run:\n" << r.out;
   const auto summary = nlohmann::json::parse(slurp(dir / "o/summary.json"));
   EXPECT_FALSE(summary["ok"].get<bool>());
+  EXPECT_TRUE(summary["metrics"].is_object() && summary["metrics"].empty())
+      << "a failed run has no metrics: " << summary["metrics"].dump();
   EXPECT_NE(summary["message"].get<std::string>().find("diverged at t = "), std::string::npos);
   const double t_fail = summary["failure_time_s"].get<double>();
   EXPECT_GT(t_fail, 0.0);

@@ -86,6 +86,9 @@ TEST(StudyRunner, FailedCaseIsReportedAndEverythingElseStillRuns) {
     EXPECT_EQ(j["cases"][1]["case"], "diverges");
     EXPECT_EQ(j["cases"][1]["ok"], false);
     EXPECT_NE(j["cases"][1]["message"].get<std::string>().find("diverged at t = "), std::string::npos);
+    EXPECT_GT(j["cases"][1]["samples"].get<int>(), 1) << "it ran some samples before diverging";
+    EXPECT_TRUE(j["cases"][1]["metrics"].is_object() && j["cases"][1]["metrics"].empty())
+        << "a failed case has no metrics: " << j["cases"][1]["metrics"].dump();
     EXPECT_EQ(j["cases"][2]["ok"], true);
     const std::string md = read(o.out / "runner-slow-first" / "report.md");
     EXPECT_NE(md.find("**Failed cases:**"), std::string::npos);

@@ -355,6 +355,13 @@ TEST(Sweep, FailedCasesAreStoredAndCounted) {
   EXPECT_NE(r.err.find("1 of 2 cases failed"), std::string::npos) << r.err;
   const std::string st = status_of(db, dir);
   EXPECT_NE(st.find("done       1\nfailed     1\nto do      0\n"), std::string::npos) << st;
+  // A failed case has no metrics (as a run's summary.json and a study's results.json): its five
+  // metric cells are empty, although it ran a sample before diverging.
+  const std::string t = table(db, dir);
+  const auto failed = t.find(",failed,diverged at t = ");
+  ASSERT_NE(failed, std::string::npos) << t;
+  const std::string row = t.substr(failed, t.find('\n', failed) - failed);
+  EXPECT_EQ(row.substr(row.size() - 10), "1e-09,,,,,") << row;
   const Result rep = cli({"sweep", "report", db.string(), "--out", (dir / "report").string()}, dir / "rep");
   EXPECT_EQ(rep.status, 0) << rep.err;
   const std::string md = slurp(dir / "report" / "report.md");

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
@@ -83,13 +84,15 @@ struct Recorder::Stream {
     bytes += buffer.size();
     buffer.clear();
   }
-  WriteScope scope;  // SIGINT/SIGTERM set a flag while the temporary file exists (push() stops)
+  // SIGINT/SIGTERM set a flag while the temporary file exists (push() stops); none once committed.
+  std::optional<WriteScope> scope{std::in_place};
   TempFile file;
   std::string buffer;
   std::size_t held_rows;
   std::size_t stride = 1, recorded = 0;
   std::uintmax_t bytes = 0;
   bool header = false;
+  bool committed = false;  // the file is in place; the held rows stay (decimated when stride > 1)
 };
 
 std::size_t set_trace_pool_limit(std::size_t bytes) {
@@ -164,6 +167,7 @@ void Recorder::push(std::span<const double> values) {
     return;
   }
   Stream& st = *stream_;
+  if (st.committed) throw std::logic_error("recorder: push() after commit_stream()");
   if (!st.header) {
     append_header(st.buffer);
     st.header = true;
@@ -195,7 +199,7 @@ void Recorder::stream_to(const std::filesystem::path& target, std::size_t held_r
 }
 
 void Recorder::commit_stream() {
-  if (!stream_) throw std::logic_error("recorder: commit_stream() without stream_to()");
+  if (!streaming()) throw std::logic_error("recorder: commit_stream() without stream_to()");
   Stream& st = *stream_;
   if (!st.header) {
     append_header(st.buffer);
@@ -203,8 +207,12 @@ void Recorder::commit_stream() {
   }
   st.flush();
   st.file.commit(st.bytes);
-  stream_.reset();
+  st.committed = true;
+  st.scope.reset();
+  st.buffer = std::string();
 }
+
+bool Recorder::streaming() const noexcept { return stream_ && !stream_->committed; }
 
 std::size_t Recorder::held_row_limit() const noexcept {
   return stream_ ? stream_->held_rows : std::numeric_limits<std::size_t>::max();
@@ -239,9 +247,9 @@ void Recorder::append_header(std::string& out) const {
 }
 
 std::string Recorder::csv_text() const {
-  if (stream_)
+  if (streaming() || stride() > 1)
     throw std::logic_error("recorder: the trace is streamed to " + stream_->file.target().string() +
-                           "; the rows held in memory are a decimated copy");
+                           (streaming() ? "" : " (committed)") + "; the rows held in memory are a copy for figures");
   std::string out;
   out.reserve((rows() + 1) * columns() * 16);
   append_header(out);

@@ -74,14 +74,15 @@ class Recorder {
   // std::runtime_error when the temporary file cannot be created.
   void stream_to(const std::filesystem::path& target, std::size_t held_rows = kDefaultHeldRows);
   // Writes the buffered rows (and the header, when no row was pushed), checks and renames the file
-  // to its target; the recorder keeps its held rows and is no longer streaming. Throws like
+  // to its target; the recorder keeps its held rows (push() then throws std::logic_error), and
+  // csv_text() works again only when they are every row (stride() == 1). Throws like
   // io/files.hpp TempFile::commit (the temporary file is then removed).
   void commit_stream();
-  bool streaming() const noexcept { return stream_ != nullptr; }
-  // The most rows the columns will hold: held_rows while streaming, otherwise no limit.
+  bool streaming() const noexcept;  // stream_to() called, commit_stream() not yet
+  // The most rows the columns will hold: held_rows once stream_to() was called, otherwise no limit.
   std::size_t held_row_limit() const noexcept;
-  // Every row pushed (rows() when not streaming), and the stride of the held rows (1 when not
-  // streaming).
+  // Every row pushed (rows() for a recorder that never streamed), and the stride of the held rows
+  // (1 for a recorder that never streamed).
   std::size_t recorded() const noexcept;
   std::size_t stride() const noexcept;
 
@@ -98,7 +99,8 @@ class Recorder {
   bool has(std::string_view name) const noexcept { return index(name) >= 0; }
 
   // CSV with a header "name [unit]"; full double precision (round trip); a non-finite value is
-  // an empty cell. std::logic_error while streaming.
+  // an empty cell. std::logic_error while streaming, or when the held rows of a streamed trace are
+  // not all its rows.
   void write_csv(const std::string& path) const;
   // The same CSV text, in memory.
   std::string csv_text() const;
