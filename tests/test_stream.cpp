@@ -248,7 +248,9 @@ TEST(Stream, InterruptedOrAbandonedStreamLeavesNoFile) {
 // memory (which shows the measurement can see it).
 TEST(Stream, PeakMemoryIsFlatWhenTheRunIsTenTimesLonger) {
   const fs::path dir = scratch("memory");
-  const double d = sanitized() ? 4.0 : 10.0;  // 1 ms periods: 10 000 and 100 000 rows
+  // 1 ms periods: 10 000 and 100 000 rows (8 000 and 80 000 under the sanitizers); the short run's
+  // file (~190 bytes a row) already fills the 1 MiB write buffer, whose pages are then all touched.
+  const double d = sanitized() ? 8.0 : 10.0;
   const auto peak_kB = [&](double duration, bool stream) {
     const scenario::Scenario s =
         scenario::load("mass_lugre_pid", {"loop.duration=" + std::to_string(duration)});
