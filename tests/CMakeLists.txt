@@ -81,6 +81,8 @@ set_tests_properties(rt_headers_standalone PROPERTIES LABELS "integration;packag
 # Hostile outputs (issue 10): the command line started from argument vectors with hostile paths.
 target_compile_definitions(test_hardening_io PRIVATE FRICTIONLAB_CLI="$<TARGET_FILE:frictionlab_cli>")
 add_dependencies(test_hardening_io frictionlab_cli)
+target_compile_definitions(test_stream PRIVATE FRICTIONLAB_CLI="$<TARGET_FILE:frictionlab_cli>")
+add_dependencies(test_stream frictionlab_cli)
 
 # A libFuzzer target for the CSV reader, with Debian's clang when it is installed (tests/fuzz/).
 find_program(FRICTIONLAB_CLANGXX NAMES clang++-14 clang++)

@@ -17,7 +17,9 @@
 #include <iostream>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
+#include <chrono>
 
 #include "frictionlab/core/error.hpp"
 #include "frictionlab/io/files.hpp"
@@ -287,5 +289,36 @@ TEST(Stream, PeakMemoryIsFlatWhenTheRunIsTenTimesLonger) {
   const std::string text = slurp(dir / "trace.csv");
   EXPECT_EQ(static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')),
             static_cast<std::size_t>(10 * d * 1000) + 2);
+  fs::remove_all(dir);
+}
+
+// SIGINT or SIGTERM while `frictionlab run` streams its trace: it stops at the next recorded row,
+// removes the temporary trace and exits 130; no trace.csv, summary or manifest is left, and an
+// earlier run's trace.csv in the folder is left as it was.
+TEST(Stream, SignalDuringAStreamedRunRemovesTheTemporaryTrace) {
+  const fs::path dir = scratch("cli_signal");
+  fs::create_directories(dir / "o");
+  std::ofstream(dir / "o" / "trace.csv") << "earlier\n";
+  for (const int sig : {SIGINT, SIGTERM}) {
+    // 2000 s of 1 ms periods: minutes of work, of which the signal lands in the first seconds.
+    const test_support::Child c = test_support::start(
+        {{FRICTIONLAB_CLI, "run", "mass_lugre_pid", "--set", "loop.duration=2000", "--quiet", "--out", "o"}, dir});
+    bool temporary = false;
+    for (int i = 0; i < 400 && !temporary; ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(25));
+      for (const auto& e : fs::directory_iterator(dir / "o"))
+        temporary = temporary || e.path().filename().string().rfind("trace.csv.tmp.", 0) == 0;
+    }
+    EXPECT_TRUE(temporary) << "the trace is written while the loop runs";
+    ::kill(c.pid, sig);
+    const auto t0 = std::chrono::steady_clock::now();
+    const test_support::Result r = test_support::finish(c);
+    EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(10)) << "stopped at the next row";
+    EXPECT_EQ(r.status, 130) << r.err;
+    EXPECT_NE(r.err.find(sig == SIGINT ? "interrupted (SIGINT)" : "interrupted (SIGTERM)"), std::string::npos)
+        << r.err;
+    EXPECT_EQ(others(dir / "o", {"trace.csv", ".frictionlab.lock"}), std::vector<std::string>{});
+    EXPECT_EQ(slurp(dir / "o" / "trace.csv"), "earlier\n");
+  }
   fs::remove_all(dir);
 }
