@@ -322,3 +322,16 @@ TEST(Stream, SignalDuringAStreamedRunRemovesTheTemporaryTrace) {
   }
   fs::remove_all(dir);
 }
+
+// A full disk while the trace streams (a file-size limit: writes fail with EFBIG, as with
+// ENOSPC): exit 1 naming the file, the temporary trace removed, nothing under the final names.
+TEST(Stream, FullDiskDuringAStreamedRunLeavesNoTrace) {
+  const fs::path dir = scratch("cli_full");
+  const test_support::Result r = test_support::run(
+      {{FRICTIONLAB_CLI, "run", "mass_lugre_pid", "--set", "loop.duration=20", "--quiet", "--out", "o"}, dir, "",
+       200 * 1024});
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.err.find("cannot write o/trace.csv"), std::string::npos) << r.err;
+  EXPECT_EQ(others(dir / "o", {".frictionlab.lock"}), std::vector<std::string>{});
+  fs::remove_all(dir);
+}
