@@ -181,7 +181,13 @@ TEST(Stream, TraceLimitCountsOnlyTheRowsHeldInMemory) {
   EXPECT_EQ(static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')), 20002u);
   // Held rows over the limit are refused when streamed too.
   const scenario::Scenario tiny = scenario::load("mass_lugre_pid", {"loop.duration=20", "loop.limits.trace_mb=0.01"});
-  EXPECT_THROW((void)scenario::run(tiny, ro), InvalidParameter);
+  try {
+    (void)scenario::run(tiny, ro);
+    ADD_FAILURE() << "1024 held rows (88 kiB) kept under loop.limits.trace_mb = 0.01";
+  } catch (const InvalidParameter& e) {
+    EXPECT_NE(std::string(e.what()).find("holds 1024 rows of 11 signals in memory"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("loop.limits.trace_mb = 0.01"), std::string::npos) << e.what();
+  }
   EXPECT_TRUE(others(dir, {"trace.csv"}).empty()) << "the refused run's temporary file is removed";
   fs::remove_all(dir);
 }

@@ -136,6 +136,11 @@ inline void check_cost(const LoopParams& lp, std::size_t columns,
         "loop.limits.steps = {:.3g}; shorten the run or raise loop.limits.steps",
         lp.steps(), lp.limits.steps));
   const double mib = trace_bytes(lp, columns, held_rows) / (1024.0 * 1024.0);
+  if (!(mib <= lp.limits.trace_mb) && mib < trace_bytes(lp, columns) / (1024.0 * 1024.0))
+    throw InvalidParameter(fmt::format(
+        "the streamed trace holds {} rows of {} signals in memory for figures, {:.4g} MiB, more than "
+        "loop.limits.trace_mb = {:.4g}; raise loop.limits.trace_mb",
+        held_rows, columns, mib, lp.limits.trace_mb));
   if (!(mib <= lp.limits.trace_mb))
     throw InvalidParameter(fmt::format(
         "loop.duration = {} s recorded every {} s ({} signals) needs {:.4g} MiB of trace, more than "
