@@ -21,7 +21,7 @@ gtest_discover_tests(frictionlab_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS un
 # The LinuxCNC components' period logic (linuxcnc/src), without HAL.
 target_include_directories(frictionlab_tests PRIVATE ${PROJECT_SOURCE_DIR}/linuxcnc/src ${PROJECT_SOURCE_DIR}/linuxcnc/tests)
 
-# The command line end to end (test_cli*, test_hardening_io, test_sweep): exit codes, outputs,
+# The command line end to end (test_cli*, test_hardening_io, test_stream, test_sweep): exit codes, outputs,
 # nothing written on bad input, hostile paths, the sweep verb with threads, shards, MPI and kills.
 target_compile_definitions(frictionlab_tests PRIVATE FRICTIONLAB_CLI="$<TARGET_FILE:frictionlab_cli>")
 if(FRICTIONLAB_SWEEP_MPI AND MPIEXEC_EXECUTABLE)
