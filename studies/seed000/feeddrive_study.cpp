@@ -115,8 +115,6 @@ std::vector<Case> feeddrive_cases(const Options& o) {
   return cases;
 }
 
-std::string num(double x, int d = 3) { return std::isfinite(x) ? fmt::format("{:.{}g}", x, d) : "n/a"; }
-
 bool has_trace(const CaseResult* r) { return r && r->ok() && r->outcome.trace.rows() > 0; }
 
 void main_table(const std::vector<CaseResult>& rs, ReportBuilder& rb) {

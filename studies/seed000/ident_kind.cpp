@@ -17,7 +17,7 @@
 namespace frictionlab::studies::seed000 {
 namespace {
 
-namespace m = ident_metric;
+namespace im = ident_metric;
 
 sim::LoopParams ident_loop() {
   sim::LoopParams lp;
@@ -77,18 +77,18 @@ scenario::Outcome run_feeddrive_ident(const FeedDriveIdentConfig& c, const scena
   const friction::StribeckSet truth = true_set(axis.friction);
   const auto& r = fit.positive;
   const std::pair<metrics::Metric, double> values[] = {
-      {m::beta1, r.set.beta1},          {m::beta1_std, r.std_error[0]},
-      {m::beta2, r.set.beta2},          {m::beta2_std, r.std_error[1]},
-      {m::beta3, r.set.beta3},   {m::beta3_std, r.std_error[2]},
-      {m::gamma, r.set.gamma},            {m::gamma_std, r.std_error[3]},
-      {m::v_o, r.set.v_o},        {m::v_o_std, r.std_error[4]},
-      {m::stribeck_identifiable, r.stribeck_identifiable ? 1.0 : 0.0},
-      {m::not_identifiable_reason, static_cast<double>(r.reason)},
-      {m::z_stribeck, r.z_stribeck},      {m::residual_rms, r.residual_rms},
-      {m::points, static_cast<double>(r.points)},
-      {m::true_beta1, truth.beta1},     {m::true_beta2, truth.beta2},
-      {m::true_beta3, truth.beta3}, {m::true_gamma, truth.gamma},
-      {m::true_v_o, truth.v_o},
+      {im::beta1, r.set.beta1},          {im::beta1_std, r.std_error[0]},
+      {im::beta2, r.set.beta2},          {im::beta2_std, r.std_error[1]},
+      {im::beta3, r.set.beta3},   {im::beta3_std, r.std_error[2]},
+      {im::gamma, r.set.gamma},            {im::gamma_std, r.std_error[3]},
+      {im::v_o, r.set.v_o},        {im::v_o_std, r.std_error[4]},
+      {im::stribeck_identifiable, r.stribeck_identifiable ? 1.0 : 0.0},
+      {im::not_identifiable_reason, static_cast<double>(r.reason)},
+      {im::z_stribeck, r.z_stribeck},      {im::residual_rms, r.residual_rms},
+      {im::points, static_cast<double>(r.points)},
+      {im::true_beta1, truth.beta1},     {im::true_beta2, truth.beta2},
+      {im::true_beta3, truth.beta3}, {im::true_gamma, truth.gamma},
+      {im::true_v_o, truth.v_o},
   };
   for (const auto& [metric, value] : values) o.metrics.set(metric, value);
   report::Figure fig;

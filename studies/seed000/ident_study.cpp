@@ -21,9 +21,7 @@ using study::CaseResult;
 using study::Options;
 using study::ReportBuilder;
 using study::Table;
-namespace m = ident_metric;
-
-std::string num(double x, int d = 3) { return std::isfinite(x) ? fmt::format("{:.{}g}", x, d) : "n/a"; }
+namespace im = ident_metric;
 
 std::vector<Case> ident_cases(const Options& o) {
   std::vector<std::string> base;
@@ -92,19 +90,19 @@ void report_ident(const std::vector<CaseResult>& rs, ReportBuilder& rb) {
       t.rows.push_back({r.spec.id, "failed: " + r.outcome.run.message});
       continue;
     }
-    const bool id = r.metric(m::stribeck_identifiable) > 0.5;
+    const bool id = r.metric(im::stribeck_identifiable) > 0.5;
     t.rows.push_back(
-        {r.spec.id, with_std(r.metric(m::beta1), r.metric(m::beta1_std)),
-         with_std(r.metric(m::beta2), r.metric(m::beta2_std)),
-         with_std(r.metric(m::beta3), r.metric(m::beta3_std)),
-         id ? with_std(r.metric(m::gamma), r.metric(m::gamma_std), 4)
-            : fmt::format("not identifiable ({})", reason_text(r.metric(m::not_identifiable_reason), r.metric(m::z_stribeck))),
-         id ? with_std(1e3 * r.metric(m::v_o), 1e3 * r.metric(m::v_o_std), 4) : "not identifiable",
-         fmt::format("{}, {}, {}, {}, {}", num(r.metric(m::true_beta1), 5), num(r.metric(m::true_beta2), 5),
-                     num(r.metric(m::true_beta3), 6), num(r.metric(m::true_gamma)),
-                     r.metric(m::true_beta1) == r.metric(m::true_beta2) ? std::string("(no effect)")
-                                                                         : num(1e3 * r.metric(m::true_v_o))),
-         num(1e3 * r.metric(m::residual_rms))});
+        {r.spec.id, with_std(r.metric(im::beta1), r.metric(im::beta1_std)),
+         with_std(r.metric(im::beta2), r.metric(im::beta2_std)),
+         with_std(r.metric(im::beta3), r.metric(im::beta3_std)),
+         id ? with_std(r.metric(im::gamma), r.metric(im::gamma_std), 4)
+            : fmt::format("not identifiable ({})", reason_text(r.metric(im::not_identifiable_reason), r.metric(im::z_stribeck))),
+         id ? with_std(1e3 * r.metric(im::v_o), 1e3 * r.metric(im::v_o_std), 4) : "not identifiable",
+         fmt::format("{}, {}, {}, {}, {}", num(r.metric(im::true_beta1), 5), num(r.metric(im::true_beta2), 5),
+                     num(r.metric(im::true_beta3), 6), num(r.metric(im::true_gamma)),
+                     r.metric(im::true_beta1) == r.metric(im::true_beta2) ? std::string("(no effect)")
+                                                                         : num(1e3 * r.metric(im::true_v_o))),
+         num(1e3 * r.metric(im::residual_rms))});
   }
   t.note = "z = |beta2 - beta1| / sd(beta2 - beta1) of the 5-parameter fit; gamma and v_o are reported only for "
            "z >= 3, relative standard errors <= 0.5 and an optimum inside the search box (gamma in [0.2, 10], v_o "

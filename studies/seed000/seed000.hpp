@@ -5,11 +5,18 @@
 // identification of Sec. II), the studies `feeddrive` and `feeddrive-ident`, and the metrics the
 // kinds compute and the reports read.
 #include <array>
+#include <cmath>
+#include <string>
+
+#include <fmt/format.h>
 
 #include "frictionlab/core/signals.hpp"
 #include "frictionlab/metrics/metric.hpp"
 
 namespace frictionlab::studies::seed000 {
+
+// A number for the report tables: d significant digits, "n/a" when not finite.
+inline std::string num(double x, int d = 3) { return std::isfinite(x) ? fmt::format("{:.{}g}", x, d) : "n/a"; }
 
 using metrics::Metric;
 
