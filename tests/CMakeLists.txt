@@ -8,6 +8,8 @@ add_library(frictionlab_test_support STATIC support/alloc_guard.cpp support/main
             support/process.cpp)
 target_include_directories(frictionlab_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(frictionlab_test_support PUBLIC frictionlab::frictionlab frictionlab_studies GTest::gtest)
+target_compile_definitions(frictionlab_test_support PRIVATE FRICTIONLAB_CLI="$<TARGET_FILE:frictionlab_cli>")  # test_support::cli
+add_dependencies(frictionlab_test_support frictionlab_cli)
 
 file(GLOB FRICTIONLAB_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_executable(frictionlab_tests ${FRICTIONLAB_TEST_SOURCES})
