@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "frictionlab/core/validate.hpp"
@@ -35,6 +36,20 @@ double settle_lugre(const LuGreParams& p, double v, double level) {
 }
 
 }  // namespace
+
+TEST(Signum, SpecialValuesGiveTheDefinedSignAndAPositiveZero) {
+  const double inf = std::numeric_limits<double>::infinity(), tiny = std::numeric_limits<double>::denorm_min();
+  for (double v : {1.0, 1e-300, tiny, inf, 3.5e7}) {
+    EXPECT_EQ(signum(v), 1.0) << v;
+    EXPECT_EQ(signum(-v), -1.0) << -v;
+  }
+  for (double v : {0.0, -0.0, std::nan(""), -std::nan("")}) {
+    EXPECT_EQ(signum(v), 0.0) << v;
+    EXPECT_FALSE(std::signbit(signum(v))) << v;  // +0, never -0: the force's sign bit stays clean
+  }
+  EXPECT_EQ(signum(0.5, 2.0), 0.25);  // the band: linear inside, clamped outside
+  EXPECT_EQ(signum(-3.0, 2.0), -1.0);
+}
 
 TEST(LuGre, SteadySlidingEqualsStaticCurve) {
   const auto p = gear_lugre();

@@ -14,10 +14,11 @@
 
 namespace frictionlab::friction {
 
-// sgn with sgn(0) = 0 and an optional linear band |v| < band.
+// sgn with sgn(0) = 0 (also for -0 and NaN: +0) and an optional linear band |v| < band. Written
+// without a branch: velocities of random sign made the branch mispredict on every other sample.
 inline double signum(double v, double band = 0.0) noexcept {
   if (band > 0.0) return std::clamp(v / band, -1.0, 1.0);
-  return v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 : 0.0);
+  return static_cast<double>(static_cast<int>(v > 0.0) - static_cast<int>(v < 0.0));
 }
 
 struct CoulombViscousParams {
