@@ -2,13 +2,12 @@
 // The frictionlab command line end to end.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <cstdlib>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -18,23 +17,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct ShellResult {
-  int status;
-  std::string err;
-};
-
-ShellResult cli(const std::string& args, const fs::path& dir) {
-  fs::create_directories(dir);
-  const fs::path err = dir / "stderr.txt";
-  const std::string cmd = std::string(FRICTIONLAB_CLI) + " " + args + " > " + (dir / "stdout.txt").string() + " 2> " +
-                          err.string();
-  const int rc = std::system(cmd.c_str());
-  std::ifstream in(err);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, ss.str()};
-}
-
+using frictionlab::test_support::cli;
 using frictionlab::test_support::scratch;
 
 bool has_temporaries(const fs::path& dir) {
@@ -50,15 +33,15 @@ TEST(Cli, BadInputExitsTwoAndWritesNothing) {
   const fs::path out = dir / "out";
   fs::create_directories(dir);
   std::ofstream(dir / "typo.yaml") << "kind: mass_pid\nplant:\n  inertia: 1\n  frcition: {model: none}\n";
-  auto r = cli("run " + (dir / "typo.yaml").string() + " --out " + out.string(), dir);
+  auto r = cli({"run", (dir / "typo.yaml").string(), "--out", out.string()}, dir);
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("typo.yaml:4: unknown key 'frcition' in plant"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out));
-  r = cli("run mass_lugre_pid --set plant.inertia=-1 --out " + out.string(), dir);
+  r = cli({"run", "mass_lugre_pid", "--set", "plant.inertia=-1", "--out", out.string()}, dir);
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("plant.inertia must be > 0, got -1"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out));
-  r = cli("reproduce no-such-study --out " + out.string(), dir);
+  r = cli({"reproduce", "no-such-study", "--out", out.string()}, dir);
   EXPECT_EQ(r.status, 2);
   EXPECT_FALSE(fs::exists(out));
   fs::remove_all(dir);
@@ -66,7 +49,7 @@ TEST(Cli, BadInputExitsTwoAndWritesNothing) {
 
 TEST(Cli, RunWritesTraceSummaryAndPlots) {
   const fs::path dir = scratch("run");
-  const auto r = cli("run mass_lugre_pid --set loop.duration=0.5 --set loop.seed=11 --out " + (dir / "o").string(), dir);
+  const auto r = cli({"run", "mass_lugre_pid", "--set", "loop.duration=0.5", "--set", "loop.seed=11", "--out", (dir / "o").string()}, dir);
   ASSERT_EQ(r.status, 0) << r.err;
   for (const char* f : {"trace.csv", "summary.json", "signals.png", "signals.svg"})
     EXPECT_TRUE(fs::exists(dir / "o" / f)) << f;
@@ -86,8 +69,8 @@ TEST(Cli, RunWritesTraceSummaryAndPlots) {
 
 TEST(Cli, DivergedRunExitsOneWithAClearMessage) {
   const fs::path dir = scratch("div");
-  const auto r = cli("run mass_lugre_pid --set plant.inertia=1e-9 --set loop.integrator.substeps=1 --out " +
-                         (dir / "o").string(),
+  const auto r = cli({"run", "mass_lugre_pid", "--set", "plant.inertia=1e-9", "--set", "loop.integrator.substeps=1", "--out",
+                      (dir / "o").string()},
                      dir);
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("diverged at t = "), std::string::npos) << r.err;
@@ -100,7 +83,7 @@ TEST(Cli, DivergedRunExitsOneWithAClearMessage) {
 
 TEST(Cli, ReproduceQuickWritesReportJsonAndFigures) {
   const fs::path dir = scratch("repro");
-  const auto r = cli("reproduce core-lugre-ff --quick --quiet --out " + (dir / "o").string(), dir);
+  const auto r = cli({"reproduce", "core-lugre-ff", "--quick", "--quiet", "--out", (dir / "o").string()}, dir);
   ASSERT_EQ(r.status, 0) << r.err;
   const fs::path s = dir / "o" / "core-lugre-ff";
   for (const char* f : {"report.md", "results.json", "tracking_error.png", "tracking_error.svg"})
@@ -123,7 +106,8 @@ TEST(Cli, ReproduceQuickWritesReportJsonAndFigures) {
 
 TEST(Cli, ReproduceSetOverridesEveryCaseAndSaysSo) {
   const fs::path dir = scratch("repro_set");
-  auto r = cli("reproduce core-lugre-ff --quick --quiet --set loop.integrator.substeps=3 --out " + (dir / "o").string(),
+  auto r = cli({"reproduce", "core-lugre-ff", "--quick", "--quiet", "--set", "loop.integrator.substeps=3", "--out",
+                (dir / "o").string()},
                dir);
   ASSERT_EQ(r.status, 0) << r.err;
   std::ifstream in(dir / "o" / "core-lugre-ff" / "results.json");
@@ -138,7 +122,7 @@ TEST(Cli, ReproduceSetOverridesEveryCaseAndSaysSo) {
 
   // A bad override names the study, the case, the key and the value, and nothing is written.
   const fs::path bad = dir / "bad";
-  r = cli("reproduce core-lugre-ff --quick --quiet --set loop.integrator.substeps=0 --out " + bad.string(), dir);
+  r = cli({"reproduce", "core-lugre-ff", "--quick", "--quiet", "--set", "loop.integrator.substeps=0", "--out", bad.string()}, dir);
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("study core-lugre-ff, case pid: "), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("loop.integrator.substeps must be"), std::string::npos) << r.err;
@@ -149,7 +133,7 @@ TEST(Cli, ReproduceSetOverridesEveryCaseAndSaysSo) {
 
 TEST(Cli, ListShowsStudiesAndScenarios) {
   const fs::path dir = scratch("list");
-  ASSERT_EQ(cli("list", dir).status, 0);
+  ASSERT_EQ(cli({"list"}, dir).status, 0);
   std::ifstream out(dir / "stdout.txt");
   std::stringstream ss;
   ss << out.rdbuf();
@@ -161,7 +145,7 @@ TEST(Cli, ListShowsStudiesAndScenarios) {
 // ---- seed 000: feed-drive studies and `frictionlab identify` ------------------------------------
 TEST(Cli, ReproduceFeedDriveStudiesQuick) {
   const fs::path dir = scratch("feeddrive");
-  const auto r = cli("reproduce feeddrive feeddrive-ident --quick --quiet --jobs 2 --out " + (dir / "o").string(), dir);
+  const auto r = cli({"reproduce", "feeddrive", "feeddrive-ident", "--quick", "--quiet", "--jobs", "2", "--out", (dir / "o").string()}, dir);
   ASSERT_EQ(r.status, 0) << r.err;
   for (const char* f : {"feeddrive/report.md", "feeddrive/results.json", "feeddrive/errors_smc.png",
                         "feeddrive/path_magnified.svg", "feeddrive/adaptive_gain.png", "feeddrive-ident/report.md",
@@ -190,9 +174,14 @@ TEST(Cli, IdentifyWritesFlcompSetpLinesInJointUnits) {
     for (double v : {1e-5, 3e-5, 1e-4, 4e-4, 1e-3, 3e-3, 8e-3}) o << v << "," << 1.25 + 200.0 * v << "\n";
     for (double v : {1e-5, 3e-5, 1e-4, 4e-4, 1e-3, 3e-3, 8e-3}) o << -v << "," << -(1.5 + 180.0 * v) << "\n";
   }
-  const std::string base = "identify " + (dir / "log.csv").string() + " --velocity v --force F --directional --yaml " +
-                           (dir / "f.yaml").string() + " --hal " + (dir / "flcomp.hal").string();
-  auto r = cli(base + " --hal-instance x.axis --hal-unit 0.001", dir);
+  const auto identify = [&](std::vector<std::string> hal_options) {
+    std::vector<std::string> args{"identify",    (dir / "log.csv").string(),  "--velocity", "v", "--force", "F",
+                                  "--directional", "--yaml", (dir / "f.yaml").string(), "--hal",
+                                  (dir / "flcomp.hal").string()};
+    args.insert(args.end(), hal_options.begin(), hal_options.end());
+    return cli(args, dir);
+  };
+  auto r = identify({"--hal-instance", "x.axis", "--hal-unit", "0.001"});
   ASSERT_EQ(r.status, 0) << r.err;
   std::ifstream h(dir / "flcomp.hal");
   std::stringstream hs;
@@ -214,12 +203,12 @@ TEST(Cli, IdentifyWritesFlcompSetpLinesInJointUnits) {
   // nothing is written.
   fs::remove(dir / "flcomp.hal");
   fs::remove(dir / "f.yaml");
-  r = cli(base + " --hal-instance 'x\nloadusr rm'", dir);
+  r = identify({"--hal-instance", "x\nloadusr rm"});
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("--hal-instance must be a HAL name"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir / "flcomp.hal"));
   EXPECT_FALSE(fs::exists(dir / "f.yaml"));
-  r = cli(base + " --hal-unit 0", dir);
+  r = identify({"--hal-unit", "0"});
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("--hal-unit must be a finite length > 0 in m, got 0"), std::string::npos) << r.err;
   fs::remove_all(dir);
@@ -235,14 +224,14 @@ TEST(Cli, IdentifyFitsACsvAndNamesBadColumns) {
       for (double s : {1.0, -1.0}) o << s * v << "," << s * (1.25 + 200.0 * v) << "\n";
   }
   const fs::path yaml = dir / "friction.yaml";
-  auto r = cli("identify " + (dir / "log.csv").string() + " --velocity v --force F --yaml " + yaml.string(), dir);
+  auto r = cli({"identify", (dir / "log.csv").string(), "--velocity", "v", "--force", "F", "--yaml", yaml.string()}, dir);
   ASSERT_EQ(r.status, 0) << r.err;
   std::ifstream y(yaml);
   std::stringstream ys;
   ys << y.rdbuf();
   EXPECT_NE(ys.str().find("model: stribeck"), std::string::npos) << ys.str();
   EXPECT_NE(ys.str().find("not identifiable"), std::string::npos) << "beta1 = beta2 in this log";
-  r = cli("identify " + (dir / "log.csv").string() + " --velocity speed --force F --yaml " + yaml.string(), dir);
+  r = cli({"identify", (dir / "log.csv").string(), "--velocity", "speed", "--force", "F", "--yaml", yaml.string()}, dir);
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("no column 'speed'"), std::string::npos) << r.err;
   fs::remove_all(dir);
