@@ -57,6 +57,7 @@ if(FRICTIONLAB_BUILD_APPS)
   add_subdirectory(apps/frictionlab)
 endif()
 
+include(cmake/test_resources.cmake)
 if(FRICTIONLAB_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

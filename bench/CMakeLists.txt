@@ -26,7 +26,7 @@ if(FRICTIONLAB_BUILD_TESTS)
   add_test(NAME bench_smoke
            COMMAND frictionlab_bench --benchmark_min_time=0.0001
                    "--benchmark_filter=-(BM_plant_second/.*/cvode|BM_case/.*(trial[23]|cvode|continuous)|BM_case/ekbf-rig/.*(0.1Hz|0.3Hz))")
-  set_tests_properties(bench_smoke PROPERTIES LABELS bench-smoke TIMEOUT 300)
+  set_tests_properties(bench_smoke PROPERTIES LABELS bench-smoke TIMEOUT 300 COST 14)
   add_test(NAME work_precision_smoke COMMAND frictionlab_work_precision --quick --reps 1)
   set_tests_properties(work_precision_smoke PROPERTIES LABELS bench-smoke TIMEOUT 300)
 endif()
@@ -34,3 +34,5 @@ endif()
 # Peak memory of one run (memory follows what is recorded, not the sub-steps).
 add_executable(frictionlab_memory_run memory_run.cpp)
 target_link_libraries(frictionlab_memory_run PRIVATE frictionlab::frictionlab frictionlab_studies frictionlab_warnings)
+
+frictionlab_tests_claim_a_core()  # cmake/test_resources.cmake

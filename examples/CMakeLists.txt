@@ -16,3 +16,5 @@ foreach(src ${FRICTIONLAB_EXAMPLES})
     set_tests_properties(example_${name} PROPERTIES LABELS example)
   endif()
 endforeach()
+
+frictionlab_tests_claim_a_core()  # cmake/test_resources.cmake

@@ -43,7 +43,7 @@ if(FRICTIONLAB_BUILD_TESTS)
              COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/hal_loop.py ${CMAKE_CURRENT_BINARY_DIR}
                      ${CMAKE_CURRENT_BINARY_DIR}/hal_runs ${case})
     # one test at a time: they share the module links in /usr/lib/linuxcnc/modules
-    set_tests_properties(linuxcnc_hal_${case} PROPERTIES SKIP_RETURN_CODE 77 RESOURCE_LOCK linuxcnc_modules
+    set_tests_properties(linuxcnc_hal_${case} PROPERTIES SKIP_RETURN_CODE 77 RESOURCE_LOCK linuxcnc_modules COST 30
                          TIMEOUT 300 LABELS linuxcnc)
   endforeach()
 endif()
@@ -54,7 +54,7 @@ if(FRICTIONLAB_BUILD_TESTS AND FRICTIONLAB_BUILD_APPS)
   add_test(NAME linuxcnc_hal_offline
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/hal_loop.py ${CMAKE_CURRENT_BINARY_DIR}
                    ${CMAKE_CURRENT_BINARY_DIR}/hal_runs offline)
-  set_tests_properties(linuxcnc_hal_offline PROPERTIES SKIP_RETURN_CODE 77 RESOURCE_LOCK linuxcnc_modules
+  set_tests_properties(linuxcnc_hal_offline PROPERTIES SKIP_RETURN_CODE 77 RESOURCE_LOCK linuxcnc_modules COST 30
                        TIMEOUT 300 LABELS linuxcnc ENVIRONMENT "FRICTIONLAB_CLI=$<TARGET_FILE:frictionlab_cli>")
 endif()
 
@@ -75,6 +75,12 @@ if(FRICTIONLAB_BUILD_TESTS AND FRICTIONLAB_BUILD_APPS)
   add_test(NAME linuxcnc_hal_identify
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/hal_loop.py ${CMAKE_CURRENT_BINARY_DIR}
                    ${CMAKE_CURRENT_BINARY_DIR}/hal_runs identify)
-  set_tests_properties(linuxcnc_hal_identify PROPERTIES SKIP_RETURN_CODE 77 RESOURCE_LOCK linuxcnc_modules
+  set_tests_properties(linuxcnc_hal_identify PROPERTIES SKIP_RETURN_CODE 77 RESOURCE_LOCK linuxcnc_modules COST 30
                        TIMEOUT 300 LABELS linuxcnc ENVIRONMENT "FRICTIONLAB_CLI=$<TARGET_FILE:frictionlab_cli>")
 endif()
+
+# The HAL sessions wait on a real-time servo thread (3 s of wall time each at almost no CPU); their
+# COST starts the chain (one at a time: RESOURCE_LOCK) at the beginning of the run.
+frictionlab_tests_claim_a_core(WAITING linuxcnc_hal_static linuxcnc_hal_observer linuxcnc_hal_kalman
+  linuxcnc_hal_enable linuxcnc_hal_feedforward linuxcnc_hal_invalid linuxcnc_hal_loadrt linuxcnc_hal_identical
+  linuxcnc_hal_offline linuxcnc_hal_identify)

@@ -70,5 +70,7 @@ if(FRICTIONLAB_BUILD_TESTS)
            COMMAND ${CMAKE_COMMAND} -E env ${pytest_env} ${CMAKE_CURRENT_SOURCE_DIR}/run_pytest.sh ${Python_EXECUTABLE}
                    ${CMAKE_CURRENT_SOURCE_DIR}/tests
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-  set_tests_properties(python_pytest PROPERTIES LABELS python TIMEOUT 600)
+  set_tests_properties(python_pytest PROPERTIES LABELS python TIMEOUT 600 COST 10)
 endif()
+
+frictionlab_tests_claim_a_core()  # cmake/test_resources.cmake

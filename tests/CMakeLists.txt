@@ -18,7 +18,8 @@ if(FRICTIONLAB_EIGEN_NO_MALLOC)
   target_compile_definitions(frictionlab_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 endif()
 target_compile_definitions(frictionlab_tests PRIVATE FRICTIONLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(frictionlab_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+gtest_discover_tests(frictionlab_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit RESOURCE_GROUPS cpu:1)
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_SOURCE_DIR}/long_tests.cmake)
 
 # The LinuxCNC components' period logic (linuxcnc/src), without HAL.
 target_include_directories(frictionlab_tests PRIVATE ${PROJECT_SOURCE_DIR}/linuxcnc/src ${PROJECT_SOURCE_DIR}/linuxcnc/tests)
@@ -35,7 +36,7 @@ add_dependencies(frictionlab_tests frictionlab_cli)
 add_test(NAME install_consumer
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
                  "${CMAKE_CXX_FLAGS}")
-set_tests_properties(install_consumer PROPERTIES LABELS "integration;packaging" TIMEOUT 600)
+set_tests_properties(install_consumer PROPERTIES LABELS "integration;packaging" TIMEOUT 600 COST 60)
 
 # Every public header of frictionlab::rt compiles on its own with only Eigen and the rt headers
 # on the include path: the headers are staged into a folder that holds nothing else, and one
@@ -77,9 +78,13 @@ add_dependencies(frictionlab_rt_headers_standalone frictionlab_rt_headers_staged
 target_include_directories(frictionlab_rt_headers_standalone PRIVATE ${rt_stage}/include)
 target_link_libraries(frictionlab_rt_headers_standalone PRIVATE Eigen3::Eigen frictionlab_warnings)
 target_compile_features(frictionlab_rt_headers_standalone PRIVATE cxx_std_20)
+# Eigen's core, parsed once instead of in each of the 42 translation units (issue 9: it was most of
+# the test's 180 s of CPU). It hides only a header that uses Eigen without including it: the
+# architecture test Architecture.RealTimeHeadersThatUseEigenIncludeIt checks that one.
+target_precompile_headers(frictionlab_rt_headers_standalone PRIVATE <Eigen/Core>)
 add_test(NAME rt_headers_standalone
          COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target frictionlab_rt_headers_standalone)
-set_tests_properties(rt_headers_standalone PROPERTIES LABELS "integration;packaging")
+set_tests_properties(rt_headers_standalone PROPERTIES LABELS "integration;packaging" COST 40)
 
 # A libFuzzer target for the CSV reader, with Debian's clang when it is installed (tests/fuzz/).
 find_program(FRICTIONLAB_CLANGXX NAMES clang++-14 clang++)
@@ -121,3 +126,5 @@ if(FRICTIONLAB_CLANGXX)
     endforeach()
   endif()
 endif()
+
+frictionlab_tests_claim_a_core()  # cmake/test_resources.cmake

@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <regex>
 #include <set>
@@ -170,4 +171,57 @@ TEST(Architecture, UmbrellaHeadersIncludeEveryPublicHeader) {
         EXPECT_FALSE(in_rt.count(h)) << h << " is not real-time but frictionlab/rt.hpp includes it";
       }
     }
+}
+
+// tests/CMakeLists.txt compiles each real-time header alone with <Eigen/Core> precompiled, which
+// would hide a header that names Eigen without including it: each such header must reach an
+// <Eigen/...> include itself or through the frictionlab headers it includes.
+TEST(Architecture, RealTimeHeadersThatUseEigenIncludeIt) {
+  const fs::path inc_root = kRoot / "include";
+  std::map<std::string, bool> reaches;  // header -> reaches an Eigen include (memoised)
+  auto reaches_eigen = [&](auto& self, const std::string& header) -> bool {
+    if (const auto it = reaches.find(header); it != reaches.end()) return it->second;
+    reaches[header] = false;  // an include cycle ends here
+    bool found = false;
+    for (const auto& inc : includes_of(inc_root / header)) {
+      if (inc.angle && inc.target.rfind("Eigen/", 0) == 0) found = true;
+      else if (inc.target.rfind("frictionlab/", 0) == 0 && self(self, inc.target)) found = true;
+    }
+    return reaches[header] = found;
+  };
+  int users = 0;
+  for (const auto& [area, layer] : kLayerOf) {
+    if (layer != "rt") continue;
+    for (const auto& file : files_under(inc_root / "frictionlab" / area)) {
+      std::ifstream in(file);
+      const std::string text{std::istreambuf_iterator<char>(in), {}};
+      if (text.find("Eigen::") == std::string::npos) continue;
+      ++users;
+      const std::string header = "frictionlab/" + area + "/" + file.filename().string();
+      EXPECT_TRUE(reaches_eigen(reaches_eigen, header)) << header << " uses Eigen:: but includes no Eigen header";
+    }
+  }
+  EXPECT_GT(users, 5);
+}
+
+// tests/long_tests.cmake gives ctest the longest cases' cost by name; ctest ignores a name that no
+// longer exists, so a renamed case would silently lose its early start.
+TEST(TestSuite, LongTestListNamesExistingCases) {
+  std::set<std::string> cases;
+  const auto& unit = *::testing::UnitTest::GetInstance();
+  for (int i = 0; i < unit.total_test_suite_count(); ++i) {
+    const auto& suite = *unit.GetTestSuite(i);
+    for (int j = 0; j < suite.total_test_count(); ++j)
+      cases.insert(std::string(suite.name()) + "." + suite.GetTestInfo(j)->name());
+  }
+  std::ifstream in(kRoot / "tests/long_tests.cmake");
+  static const std::regex entry(R"re(^\s*"([A-Za-z0-9_]+\.[A-Za-z0-9_]+) [0-9]+")re");
+  int named = 0;
+  for (std::string line; std::getline(in, line);) {
+    std::smatch m;
+    if (!std::regex_search(line, m, entry)) continue;
+    ++named;
+    EXPECT_TRUE(cases.count(m[1].str())) << "tests/long_tests.cmake names " << m[1].str() << ", which is not a test case";
+  }
+  EXPECT_GT(named, 3);
 }

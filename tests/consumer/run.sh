@@ -15,7 +15,7 @@ cmake --install "$build" --prefix "$work/prefix" > "$work/install.log"
 test -f "$work/prefix/share/licenses/frictionlab/LICENSE" || { echo "LICENSE not installed"; exit 1; }
 for project in consumer consumer_rt; do
   cmake -S "$src/tests/$project" -B "$work/$project" -G Ninja -DCMAKE_PREFIX_PATH="$work/prefix" \
-        -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$flags" \
+        -DCMAKE_BUILD_TYPE= -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$flags" \
         -DFRICTIONLAB_EXAMPLE_SOURCE="$src/examples/03_servo_loop.cpp" \
         > "$work/$project.configure.log"
   cmake --build "$work/$project" > "$work/$project.build.log"
