@@ -97,4 +97,15 @@ if(FRICTIONLAB_BUILD_APPS)
   endif()
 endif()
 
+# Targets that only orchestrate (parsing, reports, runners, the command line) compiled without
+# optimisation: the sanitizer stage sets it (CMakePresets.json), where -O1 doubled their compile
+# time and bought nothing the tests need (issue 9). The numerical layers keep the build type's flags.
+set(FRICTIONLAB_UNOPTIMISED_TARGETS "" CACHE STRING "targets compiled with -O0 whatever the build type")
+foreach(target IN LISTS FRICTIONLAB_UNOPTIMISED_TARGETS)
+  if(NOT TARGET ${target})
+    message(FATAL_ERROR "FRICTIONLAB_UNOPTIMISED_TARGETS names ${target}, which is not a target")
+  endif()
+  target_compile_options(${target} PRIVATE -O0)
+endforeach()
+
 include(cmake/install.cmake)

@@ -12,25 +12,36 @@ target_compile_definitions(frictionlab_test_support PRIVATE FRICTIONLAB_CLI="$<T
 add_dependencies(frictionlab_test_support frictionlab_cli)
 
 file(GLOB FRICTIONLAB_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+# The test files that drive the command line, the scenario loader and the study runner and compute
+# little themselves, compiled apart so that a build may leave them unoptimised (the sanitizer stage:
+# FRICTIONLAB_UNOPTIMISED_TARGETS); they link into the one executable all the same.
+set(driver_sources "")
+foreach(name architecture cli hardening_io metrics parallel presliding_study property scenario seed001_study stream
+             study_runner sweep umbrella)
+  list(APPEND driver_sources ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.cpp)
+endforeach()
+list(REMOVE_ITEM FRICTIONLAB_TEST_SOURCES ${driver_sources})
+add_library(frictionlab_driver_tests OBJECT ${driver_sources})
 add_executable(frictionlab_tests ${FRICTIONLAB_TEST_SOURCES})
-target_link_libraries(frictionlab_tests PRIVATE frictionlab_test_support frictionlab_warnings)
-if(FRICTIONLAB_EIGEN_NO_MALLOC)
-  target_compile_definitions(frictionlab_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)
-endif()
-target_compile_definitions(frictionlab_tests PRIVATE FRICTIONLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(frictionlab_tests PRIVATE frictionlab_driver_tests)
+foreach(target frictionlab_tests frictionlab_driver_tests)
+  target_link_libraries(${target} PRIVATE frictionlab_test_support frictionlab_warnings)
+  if(FRICTIONLAB_EIGEN_NO_MALLOC)
+    target_compile_definitions(${target} PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+  endif()
+  target_compile_definitions(${target} PRIVATE FRICTIONLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # The LinuxCNC components' period logic (linuxcnc/src), without HAL.
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/linuxcnc/src ${PROJECT_SOURCE_DIR}/linuxcnc/tests)
+  # The command line end to end (test_cli*, test_hardening_io, test_stream, test_sweep): exit codes, outputs,
+  # nothing written on bad input, hostile paths, the sweep verb with threads, shards, MPI and kills.
+  target_compile_definitions(${target} PRIVATE FRICTIONLAB_CLI="$<TARGET_FILE:frictionlab_cli>")
+  if(FRICTIONLAB_SWEEP_MPI AND MPIEXEC_EXECUTABLE)
+    target_compile_definitions(${target} PRIVATE FRICTIONLAB_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  endif()
+  add_dependencies(${target} frictionlab_cli)
+endforeach()
 gtest_discover_tests(frictionlab_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit RESOURCE_GROUPS cpu:1)
 set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_SOURCE_DIR}/long_tests.cmake)
-
-# The LinuxCNC components' period logic (linuxcnc/src), without HAL.
-target_include_directories(frictionlab_tests PRIVATE ${PROJECT_SOURCE_DIR}/linuxcnc/src ${PROJECT_SOURCE_DIR}/linuxcnc/tests)
-
-# The command line end to end (test_cli*, test_hardening_io, test_stream, test_sweep): exit codes, outputs,
-# nothing written on bad input, hostile paths, the sweep verb with threads, shards, MPI and kills.
-target_compile_definitions(frictionlab_tests PRIVATE FRICTIONLAB_CLI="$<TARGET_FILE:frictionlab_cli>")
-if(FRICTIONLAB_SWEEP_MPI AND MPIEXEC_EXECUTABLE)
-  target_compile_definitions(frictionlab_tests PRIVATE FRICTIONLAB_MPIEXEC="${MPIEXEC_EXECUTABLE}")
-endif()
-add_dependencies(frictionlab_tests frictionlab_cli)
 
 # An installed package that a separate project can find_package.
 add_test(NAME install_consumer
