@@ -35,8 +35,9 @@ struct AdaptiveDahlParams {
   double initial_coulomb = 0.0;             // T̂c(0) [N m]: no prior knowledge of the level
   double initial_velocity_variance = 1e-4;  // [(rad/s)²]
   double initial_friction_variance = 1.0;   // P0 of T_f and Tc [(N m)²]
-  // Continuous form: 5 RK4 steps per period keep every ekbf-sim metric within 1e-4 of a
-  // 100-step reference (1 step is 18 % off in the friction estimate: sgn(ω̂) switches A).
+  // Continuous form: exact propagation per period for the mode held, a switch of sgn(ω̂) inside
+  // a period placed on a grid of T/4 (linear_filter.hpp; `substeps` is not used). Cost: one
+  // 6×6 (two-body) LU and 7 solves per period, three where sgn(ω̂) changes inside it.
   FilterSettings filter{.substeps = 5};
 
   template <class Self, class V>

@@ -16,7 +16,8 @@
 // filter. Units: T_f [N m], its k-th derivative [N m/s^k], qc_friction [(N m/s^(n−1))² / s].
 //
 // Period: the filter's rule (linear_filter.hpp): jitter within 1e-3 of T0 is served by a
-// second-order correction of the cached discretisation, no matrix exponential.
+// second-order correction of the cached discretisation (or, continuous form, of the cached
+// Kalman-Bucy propagator), no matrix exponential.
 //
 // Lifecycle: construct (validates, may throw InvalidParameter) → step each period (noexcept, no
 // allocation). The first step initialises the angles from the measurement, the body at rest.
@@ -38,8 +39,8 @@ struct FrictionKfParams {
   double qc_motion = 0.0;                    // Qc on the body's velocity states [(rad/s)²/s]
   double initial_velocity_variance = 1e-4;   // P0 of the velocities [(rad/s)²]
   double initial_friction_variance = 1.0;    // P0 of T_f and its derivatives [(N m/s^k)²]
-  // Continuous form: one RK4 step per period keeps every ekbf-sim metric within 3e-5 of a
-  // 100-step reference (the model is linear with one mode; P is smooth over a period).
+  // Continuous form: exact propagation of x and P per period (linear_filter.hpp; `substeps` is
+  // not used). Cost per period: one N×N LU and N + 1 solves (docs/performance.md, Speed round 2).
   FilterSettings filter{.substeps = 1};
 
   template <class Self, class V>

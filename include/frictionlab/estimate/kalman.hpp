@@ -22,6 +22,24 @@
 //   samples that bound the interval. With Rc = R · T the two forms agree as T → 0
 //   (tests/test_estimate_kalman.cpp).
 //
+// Exact Kalman-Bucy propagation for a constant F over an interval of length L (`BucyPropagator`,
+// `bucy_propagate`): with G = Hᵀ Rc⁻¹ H, the Riccati solution is P(t) = Y(t) X(t)⁻¹ where
+//   d/dt [X; Y] = Z [X; Y],   Z = [[−Fᵀ, G], [Qc, F]],   X(0) = I, Y(0) = P0
+// (differentiate Y X⁻¹: Ẏ X⁻¹ − P Ẋ X⁻¹ = Qc + F P + P Fᵀ − P G P). Since Ẋ = −(F − P G)ᵀ X, the
+// filter's closed-loop transition from s to t is X(t)⁻ᵀ X(s)ᵀ, and X(s)ᵀ P(s) = Y(s)ᵀ turns the
+// gain term into something linear in the propagator Ψ(s) = exp(Z s):
+//   x(L) = X(L)⁻ᵀ [x0 + ∫₀ᴸ X(s)ᵀ B u ds + ∫₀ᴸ Y(s)ᵀ Hᵀ Rc⁻¹ y(s) ds],   P(L) = X(L)⁻ᵀ Y(L)ᵀ
+// with u held and y(s) linear between y0 and y1. Every integral is a block of one exponential
+// (Van Loan), of the (2N+3)-square M = [[Zᵀ, [B; 0], [0; Hᵀ Rc⁻¹], 0], [0 … 0], [0 … 1], [0 … 0]]:
+// the top 2N rows of exp(M L) are [Ψ(L)ᵀ | ∫Ψᵀ[B; 0] | ∫Ψᵀ[0; HᵀRc⁻¹] | ∫Ψᵀ[0; HᵀRc⁻¹](L − s)],
+// so with R = (top N rows) + P0 (bottom N rows), Xᵀ = R[:, 0:N], Yᵀ = R[:, N:2N] and
+//   x(L) = Xᵀ⁻¹ (x0 + R_b u + R_y y0 + (R_y − R_r / L)(y1 − y0)),   P(L) = Xᵀ⁻¹ Yᵀ
+// (one N×N LU and N + 1 solves per call; P symmetrised). Exact for constant F, u and linear y:
+// no approximation but rounding. M is balanced (Osborne, powers of two, off the loop) before its
+// exponential: G ~ 1/(R T) and Qc are many decades apart. For a length L0 + δ the rows are the
+// second-order expansion E0 + δ M E0 + δ²/2 M² E0 (cached with E0), error O((‖M̃‖ |δ|)³/6) in
+// the balanced scaling (tests/test_estimate_kalman.cpp measures it against exp(M (L0 + δ))).
+//
 // Everything here is noexcept and allocation-free (fixed-size Eigen). A non-finite result or a
 // covariance that is not positive definite where it must be returns Status::kNumericalFailure.
 #include <cmath>
@@ -166,6 +184,91 @@ Status kalman_bucy_step(const Model& model, const Matrix<M, N>& h, const Matrix<
   return (x.allFinite() && p.allFinite()) ? Status::kOk : Status::kNumericalFailure;
 }
 
+// Osborne balancing (radix 2, off the loop): d with D⁻¹ M D balanced (row and column norms of
+// each index within a factor of 2, rows or columns that are zero off the diagonal left alone).
+template <int K>
+Vector<K> balance(const Matrix<K, K>& m) noexcept {
+  Vector<K> d = Vector<K>::Ones();
+  Matrix<K, K> b = m.cwiseAbs();
+  for (int sweep = 0; sweep < 200; ++sweep) {
+    bool changed = false;
+    for (int i = 0; i < K; ++i) {
+      const double c0 = b.col(i).sum() - b(i, i), r0 = b.row(i).sum() - b(i, i);
+      if (!(c0 > 0.0) || !(r0 > 0.0) || !std::isfinite(c0 + r0)) continue;
+      double c = c0, r = r0, f = 1.0;
+      for (int k = 0; k < 2000 && c < 0.5 * r; ++k) c *= 2.0, r *= 0.5, f *= 2.0;
+      for (int k = 0; k < 2000 && c >= 2.0 * r; ++k) c *= 0.5, r *= 2.0, f *= 0.5;
+      if (c + r < 0.95 * (c0 + r0)) {
+        changed = true;
+        d(i) *= f;
+        b.row(i) /= f;
+        b.col(i) *= f;
+      }
+    }
+    if (!changed) break;
+  }
+  return d;
+}
+
+// The exact Kalman-Bucy propagator over a length L0 (header comment): the top 2N rows of
+// exp(M L0) and their first two derivatives in L (divided by 1, 2), one measurement.
+template <int N>
+struct BucyPropagator {
+  static constexpr int kCols = 2 * N + 3;
+  using Rows = Matrix<2 * N, kCols>;
+  Rows e0 = Rows::Zero(), e1 = Rows::Zero(), e2 = Rows::Zero();
+  double length = 0.0;  // L0 [s]
+
+  // The rows for a length L0 + δ (δ = 0: e0 itself).
+  Rows at(double delta) const noexcept { return e0 + delta * (e1 + delta * e2); }
+};
+
+template <int N>
+BucyPropagator<N> make_bucy_propagator(const Matrix<N, N>& f, const Matrix<N, 1>& b, const Matrix<N, N>& qc,
+                                       const Matrix<1, N>& h, double rc, double length) noexcept {
+  constexpr int K = 2 * N + 3;
+  Matrix<K, K> m = Matrix<K, K>::Zero();
+  m.template topLeftCorner<N, N>() = -f;
+  m.template block<N, N>(0, N) = qc;
+  m.template block<N, N>(N, 0) = h.transpose() * h / rc;
+  m.template block<N, N>(N, N) = f.transpose();
+  m.template block<N, 1>(0, 2 * N) = b;
+  m.template block<N, 1>(N, 2 * N + 1) = h.transpose() / rc;
+  m(2 * N + 1, 2 * N + 2) = 1.0;
+  const Vector<K> d = balance<K>(m);
+  const Matrix<K, K> mb = d.cwiseInverse().asDiagonal() * m * d.asDiagonal();  // D⁻¹ M D
+  const Matrix<K, K> e = expm<K>(mb * length);
+  const Matrix<K, K> e1 = mb * e, e2 = 0.5 * (mb * e1);
+  const auto unscale = [&](const Matrix<K, K>& x) noexcept {  // D x D⁻¹, top 2N rows
+    return typename BucyPropagator<N>::Rows(
+        (d.asDiagonal() * x * d.cwiseInverse().asDiagonal()).template topRows<2 * N>());
+  };
+  BucyPropagator<N> prop;
+  prop.e0 = unscale(e);
+  prop.e1 = unscale(e1);
+  prop.e2 = unscale(e2);
+  prop.length = length;
+  return prop;
+}
+
+// One exact Kalman-Bucy interval of length `length` from the rows of its propagator (header
+// comment): u held, y linear from y0 to y1. x, P in place.
+template <int N>
+Status bucy_propagate(const typename BucyPropagator<N>::Rows& e, double length, double u, double y0, double y1,
+                      Vector<N>& x, Matrix<N, N>& p) noexcept {
+  constexpr int K = 2 * N + 3;
+  const Matrix<N, K> r = e.template topRows<N>() + p * e.template bottomRows<N>();
+  const Eigen::PartialPivLU<Matrix<N, N>> lu(r.template leftCols<N>());
+  Matrix<N, N + 1> rhs;
+  rhs.template leftCols<N>() = r.template middleCols<N>(N);
+  rhs.col(N) = x + r.col(2 * N) * u + r.col(2 * N + 1) * y0 + (r.col(2 * N + 1) - r.col(2 * N + 2) / length) * (y1 - y0);
+  const Matrix<N, N + 1> sol = lu.solve(rhs);
+  x = sol.col(N);
+  p = sol.template leftCols<N>();
+  symmetrise<N>(p);
+  return (x.allFinite() && p.allFinite()) ? Status::kOk : Status::kNumericalFailure;
+}
+
 // The sizes the estimators of this folder use (FrictionKf of order 1-3 on RigidBody and TwoBody:
 // N = 3..7; AdaptiveDahl: N = 4, 6) are instantiated once, in src/estimate/kalman.cpp: the two
 // matrix exponentials of `discretise` (N+1 and 2N square) dominate the compile time of every
@@ -180,5 +283,20 @@ extern template Discretisation<6, 1> discretise<6, 1>(const Matrix<6, 6>&, const
                                                       double) noexcept;
 extern template Discretisation<7, 1> discretise<7, 1>(const Matrix<7, 7>&, const Matrix<7, 1>&, const Matrix<7, 7>&,
                                                       double) noexcept;
+extern template BucyPropagator<3> make_bucy_propagator<3>(const Matrix<3, 3>&, const Matrix<3, 1>&,
+                                                             const Matrix<3, 3>&, const Matrix<1, 3>&, double,
+                                                             double) noexcept;
+extern template BucyPropagator<4> make_bucy_propagator<4>(const Matrix<4, 4>&, const Matrix<4, 1>&,
+                                                             const Matrix<4, 4>&, const Matrix<1, 4>&, double,
+                                                             double) noexcept;
+extern template BucyPropagator<5> make_bucy_propagator<5>(const Matrix<5, 5>&, const Matrix<5, 1>&,
+                                                             const Matrix<5, 5>&, const Matrix<1, 5>&, double,
+                                                             double) noexcept;
+extern template BucyPropagator<6> make_bucy_propagator<6>(const Matrix<6, 6>&, const Matrix<6, 1>&,
+                                                             const Matrix<6, 6>&, const Matrix<1, 6>&, double,
+                                                             double) noexcept;
+extern template BucyPropagator<7> make_bucy_propagator<7>(const Matrix<7, 7>&, const Matrix<7, 1>&,
+                                                             const Matrix<7, 7>&, const Matrix<1, 7>&, double,
+                                                             double) noexcept;
 
 }  // namespace frictionlab::estimate

@@ -9,8 +9,22 @@
 //               by Van Loan, for every mode; the mode is frozen at the start of each period).
 //               With process_noise = per_step, Qc is read as a per-step covariance (Qd = Qc),
 //               the other reading of the paper.
-//   continuous  Kalman-Bucy: state and Riccati equation integrated by RK4 over the period, the
-//               mode re-evaluated at every stage; measurement density Rc = R · T.
+//   continuous  Kalman-Bucy, measurement density Rc = R · T: state and Riccati equation
+//               propagated exactly over the period for a mode held (kalman.hpp,
+//               `bucy_propagate`: u held, y linear between the two samples). Mode switches
+//               inside a period (approximation): the period is first propagated in the mode of
+//               its start state x0; where the result x1 has another mode, the period is cut
+//               into kSwitchPieces equal pieces, each given the mode of the state linearly
+//               interpolated between x0 and x1 at its middle, and propagated again from x0 in
+//               runs of equal mode (one exact step per run, from propagators cached for every
+//               multiple of T/kSwitchPieces): the switch is placed to within T/(2 kSwitchPieces),
+//               as the RK4 route this replaced resolved it to a sub-step, and the rest is exact.
+//               `substeps` is not used by this form (kept for the settings' compatibility).
+//               Rc is R · T0 of the cached nominal period T0 (a period jittering inside the band
+//               below keeps the density of T0: at most kPeriodBand relative, no new exponential).
+//               Cost: one (2N+3)-square matrix exponential per mode and piece length when a
+//               period leaves the band below (off the loop's steady state), then per period one
+//               N×N LU and N + 1 solves, three runs where a switch falls inside the period.
 //
 // One measurement y = H x with per-sample variance R [y²]. noexcept and allocation-free.
 //
@@ -28,7 +42,9 @@
 // whose error is third order, O((‖A‖ |δ|)³/6) relative (tests/test_estimate_kalman.cpp measures
 // it against `discretise` at T); a jittered step costs a few N×N additions more than a steady
 // one, and δ = 0 uses Φ0, Γ0, Qd0 themselves. A period outside the band becomes the new T0 (one
-// exact discretisation, then cheap again). The continuous form's cost does not depend on T.
+// exact discretisation, then cheap again). The continuous form keeps its propagators by the
+// same rule (rows E0 + δ M E0 + δ²/2 M² E0, kalman.hpp), so a jittering period costs it 2N×(2N+3)
+// multiply-adds per run more than a steady one.
 #include <array>
 #include <cmath>
 #include <string_view>
@@ -74,7 +90,7 @@ struct FilterSettings {
   FilterForm form = FilterForm::kDiscrete;
   ProcessNoise process_noise = ProcessNoise::kDensity;
   double measurement_variance = 3.29e-6;  // R [rad²]: default q²/12 of a 1000-count encoder
-  int substeps = 10;                      // continuous form: RK4 steps per period
+  int substeps = 10;                      // not used (the continuous form is exact; see above)
   FirstSample first_sample = FirstSample::kStart;
 
   template <class Self, class V>
@@ -83,13 +99,15 @@ struct FilterSettings {
     v("process_noise", s.process_noise, "density (Qd from Qc by Van Loan) | per_step (Qd = Qc)");
     v("measurement_variance", s.measurement_variance, Range::positive(), "rad^2",
       "R per sample; the continuous form uses the density R·T");
-    v("substeps", s.substeps, Range::closed(1, 100000), "-", "continuous form: RK4 steps per period");
+    v("substeps", s.substeps, Range::closed(1, 100000), "-",
+      "not used: the continuous form propagates each period exactly (kept so that settings parse)");
     v("first_sample", s.first_sample, "start (initialise only) | update (also a measurement update at the first sample)");
   }
 };
 
 inline constexpr double kPeriodJitterBound = 1e-3;  // relative jitter served without a matrix exponential
 inline constexpr double kPeriodBand = 2.5e-3;       // |T − T0| / T0 kept on the cached discretisation
+inline constexpr int kSwitchPieces = 4;             // continuous form: grid that places a mode switch
 
 template <int N, int Modes>
 struct SwitchedLinearModel {
@@ -193,9 +211,7 @@ class SwitchedLinearFilter {
                         : predict<N, 1>(discrete_[mode].at(delta), uv, x_, p_);
       if (ok(st)) st = update_joseph<N, 1>(model_.h, Matrix<1, 1>(settings_.measurement_variance), yv, x_, p_);
     } else {
-      const Rates rates{this};
-      st = kalman_bucy_step<N, 1, 1>(rates, model_.h, model_.qc, Matrix<1, 1>(settings_.measurement_variance * period),
-                                     uv, Vector<1>(previous_y_), yv, period, settings_.substeps, x_, p_);
+      st = continuous_step(u, y, period);
     }
     previous_y_ = y;
     return st;
@@ -210,15 +226,66 @@ class SwitchedLinearFilter {
   long discretisations() const noexcept { return discretisations_; }
 
  private:
-  struct Rates {
-    const SwitchedLinearFilter* self;
-    Vector<N> rate(const Vector<N>& x, const Vector<1>& u) const noexcept {
-      return self->model_.a[static_cast<std::size_t>(self->mode_of_(x))] * x + self->model_.b * u;
+  // Piece lengths cached for the continuous form: j T0 / kSwitchPieces, j = 1 .. kSwitchPieces
+  // (index j − 1); one mode never switches, so only the whole period.
+  static constexpr int kPieces = Modes > 1 ? kSwitchPieces : 1;
+
+  // One exact run of `pieces` pieces of the period in `mode`, from piece `first`.
+  Status run(int mode, int first, int pieces, double u, double y0, double y1, double period, Vector<N>& x,
+             Matrix<N, N>& p) const noexcept {
+    const auto& prop = continuous_[static_cast<std::size_t>(mode)][static_cast<std::size_t>(pieces - 1)];
+    const double share = static_cast<double>(pieces) / kPieces, s0 = static_cast<double>(first) / kPieces;
+    const double delta = (period - nominal_period_) * share, length = period * share;
+    const double ya = y0 + s0 * (y1 - y0), yb = y0 + (s0 + share) * (y1 - y0);
+    if (delta == 0.0) return bucy_propagate<N>(prop.e0, length, u, ya, yb, x, p);
+    return bucy_propagate<N>(prop.at(delta), length, u, ya, yb, x, p);
+  }
+
+  Status continuous_step(double u, double y, double period) noexcept {
+    if (!(std::fabs(period - nominal_period_) <= kPeriodBand * nominal_period_)) repropagate(period);
+    const int m0 = mode_of_(x_);
+    Vector<N> x1 = x_;
+    Matrix<N, N> p1 = p_;
+    Status st = run(m0, 0, kPieces, u, previous_y_, y, period, x1, p1);
+    if constexpr (Modes > 1) {
+      if (ok(st) && mode_of_(x1) != m0) {
+        // A switch inside the period: the mode of each piece from the state interpolated at its
+        // middle, then one exact run per stretch of equal mode, from x0 again.
+        std::array<int, kPieces> modes{};
+        bool all_m0 = true;
+        for (int k = 0; k < kPieces; ++k) {
+          const double s = (k + 0.5) / kPieces;
+          modes[static_cast<std::size_t>(k)] = mode_of_(Vector<N>(x_ + s * (x1 - x_)));
+          all_m0 = all_m0 && modes[static_cast<std::size_t>(k)] == m0;
+        }
+        if (!all_m0) {
+          x1 = x_;
+          p1 = p_;
+          for (int k = 0; k < kPieces && ok(st);) {
+            int end = k + 1;
+            while (end < kPieces && modes[static_cast<std::size_t>(end)] == modes[static_cast<std::size_t>(k)]) ++end;
+            st = run(modes[static_cast<std::size_t>(k)], k, end - k, u, previous_y_, y, period, x1, p1);
+            k = end;
+          }
+        }
+      }
     }
-    const Matrix<N, N>& jacobian(const Vector<N>& x, const Vector<1>&) const noexcept {
-      return self->model_.a[static_cast<std::size_t>(self->mode_of_(x))];
+    if (ok(st)) {
+      x_ = x1;
+      p_ = p1;
     }
-  };
+    return st;
+  }
+
+  void repropagate(double period) noexcept {
+    const double rc = settings_.measurement_variance * period;
+    for (int m = 0; m < Modes; ++m)
+      for (int j = 1; j <= kPieces; ++j)
+        continuous_[static_cast<std::size_t>(m)][static_cast<std::size_t>(j - 1)] = make_bucy_propagator<N>(
+            model_.a[static_cast<std::size_t>(m)], model_.b, model_.qc, model_.h, rc, period * j / kPieces);
+    nominal_period_ = period;
+    ++discretisations_;
+  }
 
   void rediscretise(double period) noexcept {
     for (int m = 0; m < Modes; ++m)
@@ -238,6 +305,7 @@ class SwitchedLinearFilter {
   long discretisations_ = 0;
   bool started_ = false;  // reset() has given the filter its initial estimate
   std::array<NominalDiscretisation<N>, Modes> discrete_{};
+  std::array<std::array<BucyPropagator<N>, kPieces>, Modes> continuous_{};
 };
 
 }  // namespace frictionlab::estimate
