@@ -304,18 +304,21 @@ TEST(Estimators, NoAllocationPerPeriod) {
   FrictionKf<RigidBody, 3> k3(kRig, kf_params(3, 2e-4, 3e-6));
   auto pc = kf_params(2, 300, 3e-12);
   pc.filter.form = FilterForm::kContinuous;
-  pc.filter.substeps = 20;  // RK4 stable on the gear's mesh mode (‖A‖ T = 15 at 1 ms) over four calls
-  FrictionKf<TwoBody, 2> k2c(kGear, pc);
+  FrictionKf<TwoBody, 2> k2c(kGear, pc);  // exact Kalman-Bucy propagation (linear_filter.hpp)
   FrictionKf<TwoBody, 3> k3g(kGear, kf_params(3, 300, 3e-12));
   AdaptiveDahl<TwoBody> adm(kGear, AdaptiveDahlParams{});
   auto pac = AdaptiveDahlParams{};
   pac.filter.form = FilterForm::kContinuous;
   AdaptiveDahl<RigidBody> admc(kRig, pac);
+  AdaptiveDahl<TwoBody> admc2(kGear, pac);
   AdaptiveLuGre alm(rig_alm());
   control::DahlCompensator dahl(control::DahlCompensatorParams{});
   // The first call initialises, the second discretises, the third takes the period rule's
-  // jitter correction (linear_filter.hpp), the fourth re-discretises for a new period.
+  // jitter correction (linear_filter.hpp), the fourth re-discretises for a new period. The
+  // continuous adaptive Dahl filters start at rest (ω̂ = 0, the mode of sgn 0) and leave it in
+  // their first propagated period: that call takes the mode-switch route (three exact runs).
   for (int k = 0; k < 4; ++k) {
+    const double w_before = admc2.x()(TwoBody::kVelocity);
     Eigen::internal::set_is_malloc_allowed(false);
     test::AllocationGuard g;
     const double T = k < 2 ? 1e-3 : k == 2 ? 1e-3 * (1.0 + 0.5 * kPeriodJitterBound) : 2e-3;
@@ -325,10 +328,15 @@ TEST(Estimators, NoAllocationPerPeriod) {
     EXPECT_TRUE(ok(k3g.step(s, T, e)));
     EXPECT_TRUE(ok(adm.step(s, T, e)));
     EXPECT_TRUE(ok(admc.step(s, T, e)));
+    EXPECT_TRUE(ok(admc2.step(s, T, e)));
     EXPECT_TRUE(ok(alm.step(s, T, e)));
     EXPECT_TRUE(ok(dahl.step(s, T, e)));
     EXPECT_EQ(g.count(), 0u) << "call " << k;
     Eigen::internal::set_is_malloc_allowed(true);
+    if (k == 1) {
+      EXPECT_EQ(w_before, 0.0);
+      EXPECT_NE(admc2.x()(TwoBody::kVelocity), 0.0) << "the switch route was not taken";
+    }
   }
 }
 

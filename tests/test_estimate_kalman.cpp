@@ -416,3 +416,78 @@ TEST(ExactKalmanBucy, JitteredLengthExpansionMatchesTheExponentialAtThatLength) 
   EXPECT_LT(worst, 1e-7);
 }
 
+// The continuous filter across sign reversals of ω̂ (adaptive Dahl, the ekbf-sim gear train):
+// the exact route with its T/4 switch grid (linear_filter.hpp) against the RK4 route with the
+// mode taken at every stage in many sub-steps (the reference), and no further from it than the
+// RK4 route with 5 sub-steps per period that it replaced (the former default).
+namespace {
+
+template <class Body>
+struct StageModes {  // the RK4 route's model: the mode of each stage's state
+  const SwitchedLinearModel<Body::kStates + 2, 3>& m;
+  static std::size_t mode(const Vector<Body::kStates + 2>& x) {
+    const double w = x(Body::kVelocity);
+    return w > 0.0 ? 2 : (w < 0.0 ? 0 : 1);
+  }
+  Vector<Body::kStates + 2> rate(const Vector<Body::kStates + 2>& x, const Vector<1>& u) const noexcept {
+    return m.a[mode(x)] * x + m.b * u;
+  }
+  const Matrix<Body::kStates + 2, Body::kStates + 2>& jacobian(const Vector<Body::kStates + 2>& x,
+                                                               const Vector<1>&) const noexcept {
+    return m.a[mode(x)];
+  }
+};
+
+}  // namespace
+
+TEST(ExactKalmanBucy, ModeSwitchesInsideAPeriodAreAsCloseToTheReferenceAsTheRk4Route) {
+  using Adm = AdaptiveDahl<TwoBody>;
+  constexpr int N = Adm::kStates;
+  AdaptiveDahlParams ap;
+  ap.tau = 0.05;
+  ap.qc_friction = ap.qc_coulomb = 3e6;
+  ap.filter.form = FilterForm::kContinuous;
+  ap.filter.measurement_variance = 2.99e-12;
+  const auto model = Adm::model(kSimGear, ap);
+  struct ModeOf {
+    int operator()(const Vector<N>& x) const noexcept { return static_cast<int>(StageModes<TwoBody>::mode(x)); }
+  };
+  SwitchedLinearFilter<N, 3, ModeOf> exact(model, ap.filter, ModeOf{});
+  const StageModes<TwoBody> rates{model};
+  const double period = 1e-4, r = ap.filter.measurement_variance;
+  const bool sanitized = std::getenv("FRICTIONLAB_SANITIZED") != nullptr;
+  const int fine = sanitized ? 40 : 200, n = sanitized ? 1000 : 2500;
+  Vector<N> x0 = Vector<N>::Zero();
+  Matrix<N, N> p0 = Matrix<N, N>::Zero();
+  initial_estimate<TwoBody, N>(kSimGear, 0.0, r, 1e-4, 1.0, x0, p0);
+  exact.reset(x0, p0, 0.0);
+  Vector<N> xf = x0, x5 = x0;
+  Matrix<N, N> pf = p0, p5 = p0;
+  double prev_y = 0.0, err_exact = 0.0, err_rk4 = 0.0, scale = 0.0;
+  int reversals = 0;
+  for (int k = 1; k <= n; ++k) {
+    const double t = k * period;
+    const double y = 2e-3 * std::sin(2.0 * 3.141592653589793 * 5.0 * t);  // reversals at 50 ms, 150 ms, ...
+    const double u = 0.5 * std::cos(2.0 * 3.141592653589793 * 5.0 * t);
+    const double w_before = exact.x()(TwoBody::kVelocity);
+    ASSERT_EQ(exact.step(u, y, period), Status::kOk);
+    if ((w_before > 0.0) != (exact.x()(TwoBody::kVelocity) > 0.0)) ++reversals;
+    const Matrix<1, 1> rc(r * period);
+    ASSERT_EQ((kalman_bucy_step<N, 1, 1>(rates, model.h, model.qc, rc, Vector<1>(u), Vector<1>(prev_y), Vector<1>(y),
+                                         period, fine, xf, pf)),
+              Status::kOk);
+    ASSERT_EQ((kalman_bucy_step<N, 1, 1>(rates, model.h, model.qc, rc, Vector<1>(u), Vector<1>(prev_y), Vector<1>(y),
+                                         period, 5, x5, p5)),
+              Status::kOk);
+    prev_y = y;
+    const int f = Adm::kFriction;
+    err_exact = std::max(err_exact, std::fabs(exact.x()(f) - xf(f)));
+    err_rk4 = std::max(err_rk4, std::fabs(x5(f) - xf(f)));
+    scale = std::max(scale, std::fabs(xf(f)));
+  }
+  std::printf("friction estimate, max |Δ| against RK4 x%d: exact %.3e, RK4 x5 %.3e (max |T̂_f| %.3g, %d reversals)\n",
+              fine, err_exact, err_rk4, scale, reversals);
+  EXPECT_GE(reversals, 2);
+  EXPECT_LE(err_exact, err_rk4);
+  EXPECT_LT(err_exact, 1e-3 * scale);
+}
