@@ -141,7 +141,6 @@ TEST(ClassicDahl, LoopIsRateIndependentAndDissipative) {
       ClassicDahlState s;
       const int n = 400;
       const double A = 2e-5, h = 4 * A / speed / n;
-      double x = 0.0;
       for (int i = 0; i < 3 * n; ++i) {
         const double phase = std::fmod(static_cast<double>(i), n) / n;
         const double v = (phase < 0.25 || phase >= 0.75) ? speed : -speed;
@@ -151,7 +150,6 @@ TEST(ClassicDahl, LoopIsRateIndependentAndDissipative) {
           if (k == 0) work += e.mean_force * v * h;  // ∮ F dx over the last cycle
         }
         s.force = e.state;
-        x += v * h;
       }
       ++k;
     }
