@@ -257,27 +257,17 @@ TEST(Stream, PeakMemoryIsFlatWhenTheRunIsTenTimesLonger) {
   const auto peak_kB = [&](double duration, bool stream) {
     const scenario::Scenario s =
         scenario::load("mass_lugre_pid", {"loop.duration=" + std::to_string(duration)});
-    const pid_t pid = ::fork();
-    if (pid == 0) {
+    return test_support::child_peak_kB([&] {
       scenario::RunOptions ro;
       ro.figures = false;
       if (stream) {
         ro.stream_trace = dir / "trace.csv";
         ro.held_rows = 1024;
       }
-      try {
-        scenario::Outcome o = scenario::run(s, ro);
-        if (stream) o.trace.commit_stream();
-        ::_exit(o.run.ok ? 0 : 3);
-      } catch (...) {
-        ::_exit(4);
-      }
-    }
-    int status = 0;
-    rusage ru{};
-    EXPECT_EQ(::wait4(pid, &status, 0, &ru), pid);
-    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
-    return static_cast<double>(ru.ru_maxrss);
+      scenario::Outcome o = scenario::run(s, ro);
+      if (stream) o.trace.commit_stream();
+      return o.run.ok ? 0 : 3;
+    });
   };
   const double short_run = peak_kB(d, true), long_run = peak_kB(10 * d, true), in_memory = peak_kB(10 * d, false);
   // 11 columns x 8 bytes per row: the long trace in memory is 10 d x 1000 x 88 bytes.

@@ -2,6 +2,9 @@
 #include "frictionlab/identify/constant_velocity.hpp"
 
 #include <cmath>
+#include <span>
+#include <string>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -80,22 +83,35 @@ std::vector<SweepPoint> run_constant_velocity(const plant::FeedDriveParams& plan
     if (e.both_directions) velocities.push_back(-s);
   }
   std::vector<SweepPoint> points;
+  const metrics::Window w{e.settle_time, e.settle_time + e.average_time};
+  std::vector<double> dw;  // d̂ over the averaging window: all the fit needs of a run (see the header)
   for (double v : velocities) {
     ExperimentController ctrl(e, plant_params, v);
-    sim::Recorder rec;
-    const sim::RunResult run = sim::simulate(plant, ctrl, lp, &rec);
+    dw.clear();
+    double q_first = 0.0, q_last = 0.0;
+    std::size_t q_samples = 0;
+    std::size_t d_col = 0, q_col = 0;  // the columns of d̂ and q_test in a sample's row
+    // Every control period's row, as a recorder would get it (record_period = 0): nothing else of
+    // the run is kept.
+    const auto on_sample = [&](const std::vector<std::string>& names, std::span<const double> row) {
+      if (d_col == 0) {
+        for (std::size_t i = 0; i < names.size(); ++i) {
+          if (names[i] == ExperimentController::kDisturbance.name) d_col = i;
+          if (names[i] == ExperimentController::kPosition.name) q_col = i;
+        }
+      }
+      if (!w.contains(row[0])) return;  // row[0] is sim::kTime
+      dw.push_back(row[d_col]);
+      if (q_samples++ == 0) q_first = row[q_col];
+      q_last = row[q_col];
+    };
+    const sim::RunResult run = sim::simulate(plant, ctrl, lp, nullptr, on_sample);
     if (!run.ok) throw Diverged(fmt::format("constant-velocity run at {} m/s failed: {}", v, run.message));
-    const auto& t = rec.column("t");
-    const auto& d = rec.column(ExperimentController::kDisturbance.name);
-    const auto& q = rec.column(ExperimentController::kPosition.name);
-    const metrics::Window w{e.settle_time, e.settle_time + e.average_time};
-    const std::vector<double> dw = metrics::in_window(t, d, w);
-    const std::vector<double> qw = metrics::in_window(t, q, w);
-    if (qw.size() < 2) throw InvalidParameter(fmt::format("experiment.average_time {} s holds fewer than two samples",
+    if (q_samples < 2) throw InvalidParameter(fmt::format("experiment.average_time {} s holds fewer than two samples",
                                                           e.average_time));
     SweepPoint p;
     p.command_velocity = v;
-    p.velocity = (qw.back() - qw.front()) / (static_cast<double>(qw.size() - 1) * lp.control_period);
+    p.velocity = (q_last - q_first) / (static_cast<double>(q_samples - 1) * lp.control_period);
     p.friction = metrics::mean(dw);
     p.friction_std = metrics::std_dev(dw);
     points.push_back(p);

@@ -9,6 +9,7 @@
 #include <condition_variable>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <iostream>
 #include <mutex>
 #include <thread>
@@ -194,27 +195,86 @@ double expected_cost(const nlohmann::json& p) {
   return runs * duration / period * per_period;
 }
 
-// Runs one case; a case that throws is a failed case, not the end of the others.
+// Where case `id` of `study` writes its trace with --traces.
+std::filesystem::path trace_path(const Options& options, const Study& study, const std::string& id) {
+  return options.out / study.name / "traces" / (id + ".csv");
+}
+
+// Every row of a kept trace is held in memory (the report reads them), not a thinned copy.
+constexpr std::size_t kHoldEveryRow = std::numeric_limits<std::size_t>::max() - 1;  // even
+
+// With --traces: a whole, finite case's trace goes to its file (a streamed one is renamed into
+// place, an identification kind's small in-memory one is written); a failed case's trace is
+// dropped (its temporary file removed), an earlier run's file of that name is removed, and its
+// record says so.
+void finish_trace(const Options& options, const Study& study, CaseResult& r) {
+  const std::filesystem::path path = trace_path(options, study, r.spec.id);
+  if (r.ok()) {
+    if (r.outcome.trace.streaming()) {
+      r.outcome.trace.commit_stream();
+      r.trace_file = true;
+    } else if (r.outcome.trace.rows() > 0) {
+      r.outcome.trace.write_csv(path.string());
+      r.trace_file = true;
+    }
+    return;
+  }
+  if (r.outcome.trace.streaming()) r.outcome.trace = sim::Recorder();  // removes the temporary file
+  std::string note = "not written: the case failed";
+  std::error_code ec;
+  if (std::filesystem::symlink_status(path, ec).type() == std::filesystem::file_type::regular &&
+      std::filesystem::remove(path, ec))
+    note += " (a previous run's traces/" + r.spec.id + ".csv was removed)";
+  r.record["trace"] = note;
+}
+
+// Runs one case; a case that throws is a failed case, not the end of the others, except an
+// interrupt (SIGINT/SIGTERM while its trace streams), which is rethrown: it ends the study.
 void run_case(Planned& p, std::size_t k, const Options& options, CaseResult& r) {
   const Case& c = p.cases[k];
   scenario::RunOptions ro;
   ro.keep_trace = c.keep_trace || options.traces;
   ro.figures = p.study->case_figures;
+  if (options.traces) {
+    ro.stream_trace = trace_path(options, *p.study, c.id);
+    if (c.keep_trace) {
+      ro.held_rows = kHoldEveryRow;
+    } else {  // the file is all that outlives the case: no copy for figures
+      ro.held_rows = 2;
+      ro.figures = false;
+    }
+  }
   r.spec = c;
+  const auto failed = [&](const std::exception& e) {
+    r.outcome = scenario::Outcome{};
+    r.outcome.run.ok = false;
+    r.outcome.run.message = e.what();
+  };
   try {
     r.outcome = scenario::run(p.scenarios[k], ro);
+  } catch (const Interrupted&) {
+    throw;
   } catch (const InvalidParameter& e) {
-    r.outcome = scenario::Outcome{};
-    r.outcome.run.ok = false;
-    r.outcome.run.message = e.what();
+    failed(e);
     p.refused[k] = 1;  // each worker writes its own case's element
   } catch (const std::exception& e) {
-    r.outcome = scenario::Outcome{};
-    r.outcome.run.ok = false;
-    r.outcome.run.message = e.what();
+    failed(e);
   }
   r.record = scenario::run_record(p.scenarios[k], r.outcome);
-  if (!ro.keep_trace) {  // as documented in study.hpp: only kept traces outlive their case
+  if (options.traces) {
+    try {
+      finish_trace(options, *p.study, r);
+    } catch (const Interrupted&) {
+      throw;
+    } catch (const std::exception& e) {  // the trace could not be written (disk full?): the case failed
+      r.outcome = scenario::Outcome{};
+      r.outcome.run.ok = false;
+      r.outcome.run.message = e.what();
+      r.record = scenario::run_record(p.scenarios[k], r.outcome);
+      r.record["trace"] = "not written: " + std::string(e.what());
+    }
+  }
+  if (!c.keep_trace) {  // as documented in study.hpp: only traces the report needs outlive their case
     r.outcome.trace.release();  // its memory goes to this worker's pool, for its next case
     r.outcome.figures.clear();
   }
@@ -269,10 +329,9 @@ bool write_study(const Study& study, std::vector<CaseResult>& results, const Opt
     c["case"] = r.spec.id;
     for (const auto& [k, v] : r.spec.labels) c[k] = v;
     j["cases"].push_back(std::move(c));
-    if (options.traces && r.outcome.trace.rows() > 0) {
-      r.outcome.trace.write_csv((dir / "traces" / (r.spec.id + ".csv")).string());
-      written.push_back(std::filesystem::path("traces") / (r.spec.id + ".csv"));
-    }
+    // Written by the case itself (run_case): whole, or absent when the case failed.
+    const std::filesystem::path trace = std::filesystem::path("traces") / (r.spec.id + ".csv");
+    if (r.trace_file) written.push_back(trace);
   }
   j["extra"] = rb.json();
   write_file_atomic(dir / "results.json", j.dump(2) + "\n");
@@ -298,6 +357,11 @@ int reproduce(const std::vector<std::string>& names, const Options& options) {
   } no_pool_here;
   check_output_dir(options.out);  // before the cases run, not after them
   const OutputLock out_lock(options.out);
+  if (options.traces)  // the cases write their traces while they run: the folders exist first, and a
+    for (const auto& p : planned) {  // previous run's manifest no longer claims a consistent set
+      std::filesystem::create_directories(options.out / p.study->name / "traces");
+      remove_manifest(options.out / p.study->name);
+    }
   struct Task {
     std::size_t study, index;
   };
@@ -322,9 +386,17 @@ int reproduce(const std::vector<std::string>& names, const Options& options) {
   std::size_t finished = 0;
   bool reporting = false;  // the progress line waits while a report prints on stdout
   const auto t0 = std::chrono::steady_clock::now();
+  std::string interruption;  // guarded by `mutex`: why the cases stopped (SIGINT/SIGTERM), empty while they run
   auto task = [&](std::size_t i) {
     Planned& p = planned[tasks[i].study];
-    run_case(p, tasks[i].index, options, p.results[tasks[i].index]);
+    try {
+      run_case(p, tasks[i].index, options, p.results[tasks[i].index]);
+    } catch (const Interrupted& e) {  // not a failed case: the whole run stops (exit 130)
+      std::lock_guard<std::mutex> lock(mutex);
+      if (interruption.empty()) interruption = e.what();
+      study_done.notify_one();
+      return;
+    }
     std::lock_guard<std::mutex> lock(mutex);
     ++finished;
     if (progress && !reporting) {
@@ -332,17 +404,29 @@ int reproduce(const std::vector<std::string>& names, const Options& options) {
                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
       std::fflush(stderr);
     }
-    if (--p.remaining == 0) study_done.notify_one();
+    if (--p.remaining == 0 || interrupted()) study_done.notify_one();
   };
   // Leaving by an exception (in a report) cancels the cases not started and joins the threads.
-  TaskPool pool(tasks.size(), options.jobs, task);
+  // No case starts once a signal arrived; a case that streams its trace stops at its next row.
+  TaskPool pool(tasks.size(), options.jobs, task, [] { return interrupted(); });
+  const auto stop_if_interrupted = [&] {  // called with `mutex` held
+    if (!interruption.empty()) throw Interrupted(interruption);
+  };
 
   // Reports in study order, each as soon as its cases are done, while later cases still run.
   int status = 0;
   for (auto& p : planned) {
     {
       std::unique_lock<std::mutex> lock(mutex);
-      study_done.wait(lock, [&] { return p.remaining == 0; });
+      study_done.wait(lock, [&] { return p.remaining == 0 || !interruption.empty() || interrupted(); });
+      stop_if_interrupted();
+      if (p.remaining != 0) {  // a signal arrived between cases: the pool starts no more
+        lock.unlock();
+        pool.join();
+        lock.lock();
+        stop_if_interrupted();
+        throw_if_interrupted("running the cases of " + p.study->name);
+      }
       reporting = true;
       if (progress) std::fprintf(stderr, "\r%-60s\r", "");  // the report's output starts on a clean line
     }
@@ -352,6 +436,7 @@ int reproduce(const std::vector<std::string>& names, const Options& options) {
     std::lock_guard<std::mutex> lock(mutex);
     reporting = false;
   }
+  throw_if_interrupted("writing the reports");  // a signal after the last write: noted, not ignored
   if (progress)
     std::fprintf(stderr, "%zu cases in %.1f s\n", tasks.size(),
                  std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());

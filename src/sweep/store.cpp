@@ -6,11 +6,15 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <stdexcept>
+#include <vector>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -20,6 +24,8 @@
 #include "frictionlab/version.hpp"
 
 namespace frictionlab::sweep {
+
+namespace fs = std::filesystem;
 namespace {
 
 // A prepared statement, finalized when it goes out of scope.
@@ -235,6 +241,48 @@ std::set<std::size_t> Store::finished() const {
   return done;
 }
 
+namespace {
+
+// A trace file into traces(idx, csv) without holding it in memory: a zeroblob of its size, then
+// SQLite's incremental blob I/O, 1 MiB at a time.
+void insert_trace_file(sqlite3* db, std::size_t index, const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::error_code ec;
+  const std::uintmax_t size = fs::file_size(file, ec);
+  if (!in || ec) throw std::runtime_error(fmt::format("sweep: cannot read the trace of case {} ({})", index, file.string()));
+  Stmt t(db, "INSERT OR IGNORE INTO traces(idx, csv) VALUES(?, zeroblob(?))");
+  t.integer(1, static_cast<long long>(index)).integer(2, static_cast<long long>(size)).run();
+  if (sqlite3_changes(db) == 0) return;
+  sqlite3_blob* blob = nullptr;
+  if (sqlite3_blob_open(db, "main", "traces", "csv", static_cast<sqlite3_int64>(index), 1, &blob) != SQLITE_OK) {
+    sqlite3_blob_close(blob);
+    throw std::runtime_error(fmt::format("sqlite: trace of case {}: {}", index, sqlite3_errmsg(db)));
+  }
+  std::vector<char> buffer(std::size_t{1} << 20);
+  std::uintmax_t offset = 0;
+  while (offset < size) {
+    in.read(buffer.data(), static_cast<std::streamsize>(std::min<std::uintmax_t>(buffer.size(), size - offset)));
+    const auto n = static_cast<int>(in.gcount());
+    if (n <= 0 || sqlite3_blob_write(blob, buffer.data(), n, static_cast<int>(offset)) != SQLITE_OK) {
+      const std::string why = n <= 0 ? "the file ended early" : sqlite3_errmsg(db);
+      sqlite3_blob_close(blob);
+      throw std::runtime_error(fmt::format("sweep: cannot store the trace of case {} ({}): {}", index, file.string(), why));
+    }
+    offset += static_cast<std::uintmax_t>(n);
+  }
+  if (sqlite3_blob_close(blob) != SQLITE_OK)
+    throw std::runtime_error(fmt::format("sqlite: trace of case {}: {}", index, sqlite3_errmsg(db)));
+}
+
+void remove_trace_files(const std::vector<CaseRow>& rows) noexcept {
+  for (const auto& r : rows) {
+    std::error_code ec;
+    if (!r.trace_file.empty()) fs::remove(r.trace_file, ec);
+  }
+}
+
+}  // namespace
+
 std::size_t Store::insert(const std::vector<CaseRow>& rows) {
   if (rows.empty()) return 0;
   sqlite3* db = impl_->db;
@@ -254,12 +302,15 @@ std::size_t Store::insert(const std::vector<CaseRow>& rows) {
       ++added;
       for (const auto& [name, value] : r.metrics) m.integer(1, static_cast<long long>(r.index)).text(2, name).real(3, value).run();
       if (!r.trace_csv.empty()) t.integer(1, static_cast<long long>(r.index)).text(2, r.trace_csv).run();
+      if (!r.trace_file.empty()) insert_trace_file(db, r.index, r.trace_file);
     }
     exec(db, "COMMIT");
   } catch (...) {
     exec(db, "ROLLBACK");
+    remove_trace_files(rows);
     throw;
   }
+  remove_trace_files(rows);  // stored (or stored already): the database holds them now
   return added;
 }
 

@@ -84,7 +84,7 @@ Shard parse_shard(const std::string& text) {
   return s;
 }
 
-CaseRow run_case(const Spec& spec, const Case& c, int rank) {
+CaseRow run_case(const Spec& spec, const Case& c, int rank, const fs::path& trace_file) {
   CaseRow r;
   r.index = c.index;
   r.seed = c.seed;
@@ -97,7 +97,12 @@ CaseRow run_case(const Spec& spec, const Case& c, int rank) {
     const scenario::Scenario sc = spec.base_parsed.load(case_overrides(spec, c));
     scenario::RunOptions ro;
     ro.keep_trace = spec.keep_traces;
-    const scenario::Outcome o = scenario::run(sc, ro);
+    ro.figures = false;  // a sweep stores metrics and traces, never figures
+    if (spec.keep_traces && !trace_file.empty()) {
+      ro.stream_trace = trace_file;  // bounded memory: the file is all that is kept
+      ro.held_rows = 2;
+    }
+    scenario::Outcome o = scenario::run(sc, ro);
     r.ok = o.run.ok;
     r.message = o.run.message;
     if (o.run.ok) {
@@ -108,11 +113,21 @@ CaseRow run_case(const Spec& spec, const Case& c, int rank) {
         r.metrics.emplace_back(name, v);
       }
     }
-    if (spec.keep_traces && o.trace.rows() > 0) r.trace_csv = o.trace.csv_text();
+    if (spec.keep_traces && !o.run.ok) {
+      r.message += " (keep_traces: a failed case's trace is not stored)";  // its stream is removed with `o`
+    } else if (spec.keep_traces && o.trace.streaming()) {
+      o.trace.commit_stream();
+      r.trace_file = trace_file;
+    } else if (spec.keep_traces && o.trace.rows() > 0) {  // in memory: an identification kind, or no trace_file
+      r.trace_csv = o.trace.csv_text();
+    }
   } catch (const std::exception& e) {
     r.ok = false;
     r.message = e.what();
+    if (spec.keep_traces) r.message += " (keep_traces: a failed case's trace is not stored)";
     r.metrics.clear();
+    r.trace_csv.clear();
+    r.trace_file.clear();
   }
   r.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
   r.cpu_s = thread_cpu_seconds() - cpu0;
@@ -184,6 +199,10 @@ class Progress {
 
 }  // namespace detail
 
+fs::path trace_file_for(const fs::path& db, std::size_t index) {
+  return fs::path(db.string() + fmt::format(".trace.{}.csv", index));
+}
+
 RunSummary run_threads(const Spec& spec, const RunOptions& options) {
   if (options.jobs < 1) throw InvalidParameter(fmt::format("--jobs must be >= 1, got {}", options.jobs));
   WriterLock lock(options.db);
@@ -201,7 +220,8 @@ RunSummary run_threads(const Spec& spec, const RunOptions& options) {
       std::lock_guard<std::mutex> l(mutex);
       ++started;
     }
-    CaseRow r = run_case(spec, make_case(spec, todo[k]), 0);
+    CaseRow r = run_case(spec, make_case(spec, todo[k]), 0,
+                         spec.keep_traces ? trace_file_for(options.db, todo[k]) : fs::path());
     std::lock_guard<std::mutex> l(mutex);
     queue.push_back(std::move(r));
     ++finished;

@@ -109,4 +109,22 @@ Result finish(const Child& c) {
 
 Result run(const Spawn& s) { return finish(start(s)); }
 
+double child_peak_kB(const std::function<int()>& body) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const int null = ::open("/dev/null", O_WRONLY);
+    if (null >= 0) ::dup2(null, 1);
+    try {
+      ::_exit(body());
+    } catch (...) {
+      ::_exit(4);
+    }
+  }
+  int status = 0;
+  rusage ru{};
+  EXPECT_EQ(::wait4(pid, &status, 0, &ru), pid);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "child status " << status;
+  return static_cast<double>(ru.ru_maxrss);
+}
+
 }  // namespace frictionlab::test_support

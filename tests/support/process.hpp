@@ -5,6 +5,7 @@
 #include <sys/types.h>
 
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -51,5 +52,11 @@ std::filesystem::path scratch(const std::string& name);
 // The command line (the FRICTIONLAB_CLI binary) with args, stdout.txt and stderr.txt in dir
 // (created when missing).
 Result cli(std::vector<std::string> args, const std::filesystem::path& dir);
+
+// Peak memory [kB] (ru_maxrss) of a forked child that runs `body` and exits with its return
+// value (4 when it throws); the test fails unless that is 0. The child starts from this
+// process's resident pages, so read nothing large between two measurements. stdout goes to
+// /dev/null in the child.
+double child_peak_kB(const std::function<int()>& body);
 
 }  // namespace frictionlab::test_support

@@ -13,6 +13,12 @@
 // numbers). Sec. II's gains k_ev = 50 1/s, k_ed = 100 1/s² (scaled by the mass) give a slow
 // time constant of 0.48 s; the default 3 s is 6.3 of them.
 // Speeds: the paper's 25, 0.01 ... 8 mm/s, here in m/s.
+//
+// Memory: no run is recorded. Each run's samples go to a per-sample hook (sim::simulate's
+// on_sample), which keeps only what the point needs: d̂ at the samples inside the averaging
+// window (average_time / control_period values, for the mean and the two-pass standard deviation
+// the points were always computed with) and the first and last position there; nothing of the
+// settle phase. The points are bit for bit those computed from a recorded trace.
 #include <string_view>
 #include <vector>
 

@@ -7,7 +7,7 @@
 // `frictionlab reproduce [STUDY...]` writes to the output folder:
 //   <study>/report.md        tables and figures
 //   <study>/results.json     every case: study, case, labels, metrics, parameters used
-//   <study>/*.png, *.svg     figures;  <study>/traces/<case>.csv with --traces
+//   <study>/*.png, *.svg     figures;  <study>/traces/<case>.csv with --traces (see reproduce())
 //   <study>/manifest.json    the files above that this run wrote, written last
 // and prints each table on stdout. A case that fails (diverges) is reported as failed, the
 // others still run, and the exit status is 1 (2 when a case's configuration was refused as bad
@@ -40,8 +40,9 @@ struct Case {
 
 struct CaseResult {
   Case spec;
-  scenario::Outcome outcome;   // trace emptied unless spec.keep_trace or --traces
+  scenario::Outcome outcome;   // trace emptied unless spec.keep_trace (then every row is held)
   nlohmann::json record;       // scenario::run_record: what results.json holds for the case
+  bool trace_file = false;     // --traces: traces/<id>.csv was written (the case ran whole and finite)
   double metric(const metrics::Metric& m) const { return outcome.metrics.get(m); }  // NaN when absent
   bool ok() const { return outcome.run.ok; }
 };
@@ -106,6 +107,18 @@ const Study* find_study(const std::string& name);
 // traces. Results do not depend on `jobs`. Returns 0 when every case ran, 1 when any failed, 2
 // when any was refused as bad input. A study named twice runs once.
 // Throws InvalidParameter for bad input, before anything runs.
+//
+// --traces: each case streams its trace to <study>/traces/<case>.csv while it runs (a temporary
+// file beside it, sim::Recorder::stream_to), renamed into place when the case is whole and finite,
+// so memory does not grow with the cases' length (the cases the report needs keep every row in
+// memory as without --traces; the others hold none). A failed case leaves no trace file (an
+// earlier run's of that name is removed) and its results.json entry says so in "trace"; the
+// identification kinds write their small in-memory trace when they end. The studies' previous
+// manifests are withdrawn before the cases run.
+// Interruption: a SIGINT/SIGTERM while a case streams (or a report is written) is not a failed
+// case: no case starts after it, the streaming cases stop at their next row and remove their
+// temporary files, and reproduce throws Interrupted (exit 130) without writing the reports of
+// the studies not done; the trace files already renamed into place stay.
 int reproduce(const std::vector<std::string>& names, const Options& options);
 
 // The result of case `id`, nullptr when the study has no such case (e.g. left out of --quick).

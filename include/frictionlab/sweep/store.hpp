@@ -7,7 +7,9 @@
 //   cases(idx INTEGER PRIMARY KEY, seed, overrides (JSON), status 'ok'|'failed', message,
 //         wall_s REAL, host, rank, finished_utc)
 //   metrics(idx, name, value REAL NULL when not finite, PRIMARY KEY(idx, name))
-//   traces(idx INTEGER PRIMARY KEY, csv TEXT)  with keep_traces
+//   traces(idx INTEGER PRIMARY KEY, csv TEXT)  with keep_traces (a trace streamed to a file,
+//                                               CaseRow::trace_file, is stored as a BLOB of
+//                                               the same bytes: CAST(csv AS TEXT) reads it)
 //   VIEW wide: one row per case, a column per swept key and per metric
 //
 // Every statement with a value is prepared and bound. Column names of the wide view are the
@@ -39,6 +41,7 @@ struct CaseRow {
   int rank = 0;
   std::vector<std::pair<std::string, double>> metrics;  // NaN stored as NULL
   std::string trace_csv;                                 // empty: none
+  std::filesystem::path trace_file;  // or a file holding it (sweep.hpp run_case): insert() stores and removes it
   double cpu_s = 0;  // CPU time of the thread that ran it (load + run); not stored (`sweep --profile`)
 };
 

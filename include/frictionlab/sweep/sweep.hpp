@@ -61,7 +61,17 @@ double process_cpu_seconds();
 
 // The outcome of one case as a row (never throws for a failing case: it is stored as failed
 // with the message).
-CaseRow run_case(const Spec& spec, const Case& c, int rank);
+//
+// With keep_traces: given a trace_file, the trace streams to it while the case runs (a temporary
+// file beside it, renamed to it when the case is whole and finite; memory independent of the
+// case's length) and the row names it in CaseRow::trace_file, which Store::insert copies into the
+// database, 1 MiB at a time, and removes; without one (MPI ranks, which send the trace to rank 0)
+// the trace is kept in memory in CaseRow::trace_csv. The identification kinds keep their small
+// trace in memory either way. A failed case's trace is not stored (its temporary file is removed)
+// and its message says so.
+CaseRow run_case(const Spec& spec, const Case& c, int rank, const std::filesystem::path& trace_file = {});
+// Where run_threads streams case `index`'s trace: `<db>.trace.<index>.csv`, beside the database.
+std::filesystem::path trace_file_for(const std::filesystem::path& db, std::size_t index);
 
 // The case indices of a shard, in the order they are dealt (longest first where predictable).
 std::vector<std::size_t> deal_order(const Spec& spec, const Shard& shard);
