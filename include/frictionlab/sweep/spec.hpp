@@ -17,7 +17,7 @@
 //   seeds: 3                       # noise seeds (loop.seed) per draw
 //   seed: 1                        # the root seed
 //   metrics: [rms_error_rad]       # kept metrics (default: all the kind declares)
-//   keep_traces: false             # store every case's trace CSV in the database
+//   keep_traces: false             # store every whole case's trace CSV in the database (streamed: sweep.hpp run_case)
 //
 // Case numbering: index = (point * samples + sample) * seeds + replicate, point the grid point
 // in row-major order (the last grid key fastest). A case's noise seed is case_seed(seed, index)
