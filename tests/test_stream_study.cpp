@@ -20,7 +20,9 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "frictionlab/core/error.hpp"
 #include "frictionlab/scenario/scenario.hpp"
+#include "frictionlab/sim/recorder.hpp"
 #include "frictionlab/study/study.hpp"
 #include "frictionlab/sweep/spec.hpp"
 #include "frictionlab/sweep/store.hpp"
@@ -273,4 +275,27 @@ TEST(StreamSweep, PeakMemoryOfASweepWithTracesIsFlatWhenItsCasesAreTenTimesLonge
   EXPECT_GT(in_memory - long_run, 0.7 * trace_kB) << "in memory " << in_memory << " kB vs streamed " << long_run;
   EXPECT_EQ(stream_study::named(dir, ".trace."), std::vector<std::string>{});
   fs::remove_all(dir);
+}
+
+// Recorder::keep_only (issue 14: a study keeps only the signals its report reads): the named
+// columns stay, in their order, with their rows; a name not recorded is refused and nothing is
+// dropped.
+TEST(StreamStudy, KeepOnlyKeepsTheNamedColumnsAndRefusesAMissingOne) {
+  sim::Recorder r;
+  r.add("t", "s");
+  r.add("x", "m");
+  r.add("v", "m/s");
+  r.add("f", "N");
+  for (int i = 0; i < 5; ++i) r.push(std::vector<double>{0.1 * i, 1.0 * i, 2.0 * i, 3.0 * i});
+  const std::vector<std::string> missing{"t", "nope"};
+  EXPECT_THROW(r.keep_only(missing), InvalidParameter);
+  EXPECT_EQ(r.columns(), 4u);
+  const std::vector<std::string> keep{"f", "t"};
+  r.keep_only(keep);
+  EXPECT_EQ(r.names(), (std::vector<std::string>{"t", "f"}));
+  EXPECT_EQ(r.units(), (std::vector<std::string>{"s", "N"}));
+  EXPECT_EQ(r.rows(), 5u);
+  EXPECT_EQ(r.column("f"), (std::vector<double>{0, 3, 6, 9, 12}));
+  EXPECT_EQ(r.column("t")[4], 0.1 * 4);
+  EXPECT_FALSE(r.has("x"));
 }

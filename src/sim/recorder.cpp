@@ -135,6 +135,27 @@ void Recorder::release() noexcept {
   units_.clear();
 }
 
+void Recorder::keep_only(std::span<const std::string> keep) {
+  if (streaming()) throw std::logic_error("recorder: keep_only() while streaming");
+  for (const auto& n : keep) (void)column(n);  // throws naming a missing signal, before anything is dropped
+  std::size_t to = 0;
+  for (std::size_t i = 0; i < names_.size(); ++i) {
+    if (std::find(keep.begin(), keep.end(), names_[i]) == keep.end()) {
+      give(std::move(data_[i]));
+      continue;
+    }
+    if (to != i) {
+      names_[to] = std::move(names_[i]);
+      units_[to] = std::move(units_[i]);
+      data_[to] = std::move(data_[i]);
+    }
+    ++to;
+  }
+  names_.resize(to);
+  units_.resize(to);
+  data_.resize(to);
+}
+
 int Recorder::add(std::string_view name, std::string_view unit) {
   if (index(name) >= 0) throw InvalidParameter(fmt::format("recorder: signal '{}' declared twice", name));
   names_.emplace_back(name);

@@ -274,6 +274,12 @@ void run_case(Planned& p, std::size_t k, const Options& options, CaseResult& r) 
       r.record["trace"] = "not written: " + std::string(e.what());
     }
   }
+  if (c.keep_trace && !c.trace_columns.empty() && !r.outcome.trace.streaming() && r.outcome.trace.columns() > 0) {
+    try {  // only what the report reads outlives the case (the trace file, if any, has every column)
+      r.outcome.trace.keep_only(c.trace_columns);
+    } catch (const InvalidParameter&) {  // a signal this run did not record: the report says so itself
+    }
+  }
   if (!c.keep_trace) {  // as documented in study.hpp: only traces the report needs outlive their case
     r.outcome.trace.release();  // its memory goes to this worker's pool, for its next case
     r.outcome.figures.clear();

@@ -69,6 +69,12 @@ const std::vector<Amplitude>& sim_amplitudes() {
   return a;
 }
 
+// The signals fig4() reads from a kept trace.
+std::vector<std::string> fig4_columns() {
+  return {std::string(sim::kTime.name), sim::force_column(plant::GearTrain::contact_names[0]),
+          std::string(control::StackSignals::friction_estimate.name)};
+}
+
 std::vector<Case> sim_cases(const study::Options& o) {
   std::vector<Case> cases;
   const std::string duration = o.quick ? "loop.duration=4" : "loop.duration=10";
@@ -83,6 +89,7 @@ std::vector<Case> sim_cases(const study::Options& o) {
       k.overrides.insert(k.overrides.end(), c.overrides.begin(), c.overrides.end());
       k.keep_trace = std::string(c.id) == "adaptive_lugre" || std::string(c.id) == "adaptive_dahl" ||
                      std::string(c.id) == "kf2";
+      if (k.keep_trace) k.trace_columns = fig4_columns();  // of 14 (issue 14: the report's memory)
       cases.push_back(k);
     }
   }

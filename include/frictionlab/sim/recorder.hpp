@@ -69,6 +69,12 @@ class Recorder {
   // std::runtime_error (the file cannot be written) or Interrupted.
   void push(std::span<const double> values);
 
+  // Drops every column not named in `names` (their memory goes to this thread's pool); the kept
+  // ones stay in their order. For a trace that is read afterwards only for a few signals (a
+  // study's figures). Throws InvalidParameter naming a signal that is not recorded (nothing is
+  // dropped then), std::logic_error while streaming.
+  void keep_only(std::span<const std::string> names);
+
   // Streams the rows to `target` (see the header comment); before the first row. held_rows is
   // even and >= 2. Throws OutputRefused (io/files.hpp) when target cannot be replaced,
   // std::runtime_error when the temporary file cannot be created.

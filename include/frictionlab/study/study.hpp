@@ -36,6 +36,8 @@ struct Case {
   std::string scenario;                 // built-in scenario name or file path
   std::vector<std::string> overrides;   // "a.b.c=value", applied in order
   bool keep_trace = false;              // the report needs this case's trace (figures)
+  std::vector<std::string> trace_columns;  // with keep_trace: the only signals the report reads (empty:
+                                           // all); the others are dropped when the case ends
 };
 
 struct CaseResult {
