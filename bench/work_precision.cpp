@@ -64,6 +64,11 @@ std::vector<Setting> settings(bool quick, const std::vector<int>& case_substeps)
     for (int n : substeps)
       s.push_back({fmt::format("{} ×{}", m, n),
                    {fmt::format("loop.integrator.method={}", m), fmt::format("loop.integrator.substeps={}", n)}});
+  // exact_adaptive over its tolerance (max_substeps at its default).
+  const std::vector<double> tols = quick ? std::vector<double>{1e-2} : std::vector<double>{1e-1, 3e-2, 1e-2, 3e-3, 1e-3, 3e-4, 1e-4};
+  for (double tol : tols)
+    s.push_back({fmt::format("exact_adaptive tol {:g}", tol),
+                 {"loop.integrator.method=exact_adaptive", fmt::format("loop.integrator.tolerance={:g}", tol)}});
   const std::vector<double> rtols = quick ? std::vector<double>{1e-6} : std::vector<double>{1e-4, 1e-6, 1e-8};
   for (double r : rtols)
     s.push_back({fmt::format("cvode rtol {:g}", r),
@@ -131,8 +136,9 @@ int main(int argc, char** argv) {
     // The case's own setting, to mark its row.
     const nlohmann::json dflt = scenario::load(spec.scenario, spec.overrides).parameters["loop"]["integrator"];
     const std::string default_label =
-        dflt["method"] == "cvode" ? fmt::format("cvode rtol {:g}", dflt["rtol"].get<double>())
-                                  : fmt::format("{} ×{}", dflt["method"].get<std::string>(), dflt["substeps"].get<int>());
+        dflt["method"] == "cvode"            ? fmt::format("cvode rtol {:g}", dflt["rtol"].get<double>())
+        : dflt["method"] == "exact_adaptive" ? fmt::format("exact_adaptive tol {:g}", dflt["tolerance"].get<double>())
+                                             : fmt::format("{} ×{}", dflt["method"].get<std::string>(), dflt["substeps"].get<int>());
     fmt::print("{}/{}{} (error: max |Δ| of {} against CVODE rtol 1e-10; {} relative)\n", c.study, c.case_id,
                c.duration.empty() || quick ? "" : ", first " + c.duration + " s", fmt::join(c.compared, ", "), c.metric);
     fmt::print("| integrator | max error | {} rel. error | median run [ms] |\n|---|---|---|---|\n", c.metric);

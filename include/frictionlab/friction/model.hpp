@@ -104,6 +104,23 @@ struct Model {
   }
   bool has_state() const noexcept { return state_size() > 0; }
   bool is_lugre() const noexcept { return kind == Kind::kLuGre; }
+  // The contact's force scale at level 1 [N | N m]: its largest steady level (static or Coulomb,
+  // whichever is larger; 0 for none and for a purely viscous contact). The error control of the
+  // `exact_adaptive` scheme (plant/fixed_step.hpp) measures friction-force errors against it.
+  double force_scale() const noexcept {
+    switch (kind) {
+      case Kind::kCoulombViscous: return coulomb_viscous.coulomb;
+      case Kind::kStribeck: {
+        const double p = std::max(stribeck.positive.beta1, stribeck.positive.beta2);
+        return stribeck.directional ? std::max(p, std::max(stribeck.negative.beta1, stribeck.negative.beta2)) : p;
+      }
+      case Kind::kDahl: return dahl.coulomb;
+      case Kind::kLuGre: return std::max(lugre.stiction, lugre.coulomb);
+      case Kind::kDahlClassic: return dahl_classic.coulomb;
+      case Kind::kGms: return std::max(gms.stiction, gms.coulomb);
+      default: return 0.0;
+    }
+  }
 };
 
 namespace detail {

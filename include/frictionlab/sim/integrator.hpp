@@ -11,6 +11,16 @@
 //          velocity is the mean of the start and a predicted end velocity (predictor-corrector).
 //          Stable at any sub-step for the friction states (no division by the strength g, which
 //          may be zero); tests/test_convergence.cpp measures its order against CVODE.
+//  exact_adaptive
+//          the `exact` sub-step with the number of sub-steps of each sample chosen by error
+//          control (plant/fixed_step.hpp, exact_adaptive_advance, documents the estimate and the
+//          law): the predictor and corrector passes of a sub-step give the error estimate
+//          e = max over contacts |F̄(pred) − F̄(corr)| / F_scale at no extra cost (F̄ the mean
+//          friction force of a pass, F_scale the contact's largest steady level); a sub-step is
+//          kept when e <= `tolerance`, the next is scaled by 0.9 tolerance / e (within 0.2-4),
+//          the proposed step carries over to the next sample (at most one sub-step per sample),
+//          and no sub-step is shorter than period / `max_substeps`. Deterministic (the same
+//          inputs give the same sub-steps), noexcept, no allocation; `substeps` is not used.
 //  cvode   SUNDIALS CVODE, variable-order BDF with Newton iterations and a dense difference-
 //          quotient Jacobian, restarted at every sample (the input is discontinuous there), with
 //          relative and absolute tolerances `rtol`, `atol`: the reference solver.
@@ -28,15 +38,15 @@
 
 namespace frictionlab::sim {
 
-enum class Method { kRk4, kExact, kCvode };
+enum class Method { kRk4, kExact, kExactAdaptive, kCvode };
 
 }  // namespace frictionlab::sim
 
 template <>
 struct frictionlab::EnumNames<frictionlab::sim::Method> {
   using M = frictionlab::sim::Method;
-  static constexpr std::array<std::pair<M, std::string_view>, 3> values{
-      {{M::kRk4, "rk4"}, {M::kExact, "exact"}, {M::kCvode, "cvode"}}};
+  static constexpr std::array<std::pair<M, std::string_view>, 4> values{
+      {{M::kRk4, "rk4"}, {M::kExact, "exact"}, {M::kExactAdaptive, "exact_adaptive"}, {M::kCvode, "cvode"}}};
 };
 
 namespace frictionlab::sim {
@@ -47,14 +57,25 @@ struct IntegratorParams {
   double rtol = 1e-10;   // cvode
   double atol = 1e-12;   // cvode
   int max_steps = 500000;  // cvode: internal steps per sample before giving up
+  double tolerance = 3e-4;   // exact_adaptive: friction-force error per sub-step / force scale [-]
+  int max_substeps = 64;     // exact_adaptive: shortest sub-step = period / max_substeps
+
+  // Most plant sub-steps a sample may take (cvode: 1, counted per sample); LoopParams' cost bound.
+  int substeps_bound() const noexcept {
+    return method == Method::kCvode ? 1 : method == Method::kExactAdaptive ? max_substeps : substeps;
+  }
 
   template <class Self, class V>
   static void fields(Self& s, V& v) {
-    v("method", s.method, "rk4 | exact | cvode");
+    v("method", s.method, "rk4 | exact | exact_adaptive | cvode");
     v("substeps", s.substeps, Range::closed(1, 1e6), "-", "sub-steps per sample (rk4, exact)");
     v("rtol", s.rtol, Range::closed(1e-14, 1e-2), "-", "CVODE relative tolerance");
     v("atol", s.atol, Range::closed(1e-16, 1.0), "-", "CVODE absolute tolerance");
     v("max_steps", s.max_steps, Range::closed(1, 1e9), "-", "CVODE internal steps per sample");
+    v("tolerance", s.tolerance, Range::closed(1e-9, 1.0), "-",
+      "exact_adaptive: largest friction-force error estimate per sub-step, relative to the contact's force scale");
+    v("max_substeps", s.max_substeps, Range::closed(1, 1e6), "-",
+      "exact_adaptive: most sub-steps per sample (the shortest sub-step is period / max_substeps)");
   }
 };
 
@@ -96,6 +117,10 @@ class PlantIntegrator {
   PlantIntegrator(const PlantIntegrator&) = delete;  // CVODE holds a pointer to this object
   PlantIntegrator& operator=(const PlantIntegrator&) = delete;
   PlantIntegrator(const Plant& plant, const IntegratorParams& p) : plant_(plant), p_(p) {
+    for (int c = 0; c < Plant::kContacts; ++c) {
+      const double scale = plant.contact_model(c).force_scale();
+      inverse_scale_[static_cast<std::size_t>(c)] = scale > 0.0 ? 1.0 / scale : 0.0;
+    }
     if (p.method == Method::kCvode)
       cvode_ = std::make_unique<CvodeSolver>(Plant::kStates, &PlantIntegrator::rhs, this, p.rtol, p.atol,
                                              p.max_steps);
@@ -116,6 +141,10 @@ class PlantIntegrator {
         for (int i = 0; i < p_.substeps; ++i) exact_step(plant_, x, u, t + i * h, h);
         return Status::kOk;
       }
+      case Method::kExactAdaptive:
+        plant::exact_adaptive_advance(plant_, x, u, t, period, p_.tolerance, p_.max_substeps, inverse_scale_,
+                                      adaptive_);
+        return Status::kOk;
       case Method::kCvode: {
         input_ = u;
         const Status st = cvode_->advance(x.data(), t, t + period);
@@ -127,6 +156,8 @@ class PlantIntegrator {
   }
   const char* last_error() const noexcept { return cvode_ ? cvode_->last_error() : ""; }
   long cvode_steps() const noexcept { return cvode_ ? cvode_->steps() : 0; }
+  // exact_adaptive: accepted sub-steps and rejected tries so far.
+  const plant::AdaptiveState& adaptive_state() const noexcept { return adaptive_; }
 
  private:
   static void rhs(void* user, double t, const double* x, double* dx) {
@@ -139,6 +170,8 @@ class PlantIntegrator {
   const Plant& plant_;
   IntegratorParams p_;
   InputVector input_ = InputVector::Zero();
+  std::array<double, static_cast<std::size_t>(Plant::kContacts)> inverse_scale_{};  // 1 / force scale, 0: none
+  plant::AdaptiveState adaptive_;
   std::unique_ptr<CvodeSolver> cvode_;
 };
 

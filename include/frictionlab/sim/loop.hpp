@@ -78,10 +78,11 @@ struct LoopParams {
   double state_bound = 1e6;         // |x_i| beyond this is divergence
   RunLimits limits;                 // cost bounds checked before running
 
-  // Control periods of a run, and plant sub-steps (periods × substeps for the fixed-step schemes).
+  // Control periods of a run, and plant sub-steps at most (periods × substeps for the fixed-step
+  // schemes, × max_substeps for exact_adaptive, × 1 for cvode).
   double periods() const noexcept { return duration / control_period; }
   double steps() const noexcept {
-    return periods() * (integrator.method == Method::kCvode ? 1.0 : static_cast<double>(integrator.substeps));
+    return periods() * static_cast<double>(integrator.substeps_bound());
   }
 
   template <class Self, class V>
@@ -111,7 +112,7 @@ struct LoopParams {
                 fmt::format("/ control_period x integrator.substeps = {} s / {} s x {} = {:.3g} plant sub-steps, more "
                             "than limits.steps = {:.3g}; shorten the run, or raise limits.steps (e.g. --set "
                             "loop.limits.steps={:.0e}, .inf for no limit)",
-                            duration, control_period, integrator.method == Method::kCvode ? 1 : integrator.substeps,
+                            duration, control_period, integrator.substeps_bound(),
                             steps(), limits.steps, std::pow(10.0, std::ceil(std::log10(steps())))));
   }
 };

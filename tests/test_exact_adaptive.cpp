@@ -1,0 +1,191 @@
+// SPDX-License-Identifier: MIT
+// The error-controlled `exact_adaptive` scheme (plant/fixed_step.hpp, exact_adaptive_advance):
+// its control law on a single LuGre contact (one sub-step per sample while sliding smoothly,
+// more at a reversal, the same sub-steps for the same inputs), and its accuracy against the
+// tight CVODE reference (BDF, rtol 1e-10, atol 1e-12) on study-like cases of every plant with an
+// ideal sensor: the error falls with the tolerance, and at the default tolerance each case's
+// headline metric is within 1e-4 relative of the reference (issue 14's accuracy rule).
+// Under FRICTIONLAB_SANITIZED=1 the cases are shortened.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "frictionlab/plant/inertia.hpp"
+#include "frictionlab/scenario/scenario.hpp"
+#include "frictionlab/sim/integrator.hpp"
+#include "support/compare.hpp"
+
+using namespace frictionlab;
+
+namespace {
+
+bool sanitized() {
+  const char* s = std::getenv("FRICTIONLAB_SANITIZED");
+  return s && std::string(s) == "1";
+}
+
+plant::Inertia lugre_mass() {
+  plant::InertiaParams p;
+  p.inertia = 1.0;
+  p.friction.kind = friction::Kind::kLuGre;
+  p.friction.lugre.coulomb = 1.0;
+  p.friction.lugre.stiction = 1.5;
+  p.friction.lugre.stribeck_velocity = 0.001;
+  p.friction.lugre.sigma0 = 1e5;
+  p.friction.lugre.sigma1 = 316.2;
+  p.friction.lugre.sigma2 = 0.4;
+  return plant::Inertia(p);
+}
+
+sim::IntegratorParams adaptive(double tolerance) {
+  sim::IntegratorParams ip;
+  ip.method = sim::Method::kExactAdaptive;
+  ip.tolerance = tolerance;
+  return ip;
+}
+
+}  // namespace
+
+TEST(ExactAdaptive, OneSubStepWhileSlidingMoreAtAReversal) {
+  const auto mass = lugre_mass();
+  const sim::IntegratorParams ip = adaptive(sim::IntegratorParams{}.tolerance);
+  const double T = 1e-3;
+  // Sliding under a constant 3 N push (above the 1.5 N stiction): after the bristle's start-up
+  // transient the motion is smooth, and every sample takes one sub-step.
+  {
+    sim::PlantIntegrator<plant::Inertia> integrator(mass, ip);
+    auto x = mass.initial_state();
+    x(1) = 0.1;
+    const plant::Inertia::InputVector u(3.0);
+    for (int k = 0; k < 100; ++k) ASSERT_EQ(integrator.advance(x, u, k * T, T), Status::kOk);
+    const long before = integrator.adaptive_state().substeps;
+    for (int k = 100; k < 500; ++k) ASSERT_EQ(integrator.advance(x, u, k * T, T), Status::kOk);
+    EXPECT_EQ(integrator.adaptive_state().substeps - before, 400) << "smooth sliding: one sub-step per sample";
+    EXPECT_GT(x(1), 0.5);
+  }
+  // A 2 N, 1 Hz sine force: the mass sticks and reverses; those samples take more sub-steps.
+  {
+    sim::PlantIntegrator<plant::Inertia> integrator(mass, ip);
+    auto x = mass.initial_state();
+    long most = 0, prev = 0, samples_split = 0;
+    for (int k = 0; k < 2000; ++k) {
+      const plant::Inertia::InputVector u(2.0 * std::sin(2.0 * std::numbers::pi * k * T));
+      ASSERT_EQ(integrator.advance(x, u, k * T, T), Status::kOk);
+      const long n = integrator.adaptive_state().substeps - prev;
+      prev = integrator.adaptive_state().substeps;
+      most = std::max(most, n);
+      samples_split += n > 1;
+    }
+    std::printf("sine force: %ld sub-steps (%ld rejected) in 2000 samples, %ld samples split, at most %ld\n",
+                integrator.adaptive_state().substeps, integrator.adaptive_state().rejected, samples_split, most);
+    EXPECT_GT(samples_split, 0);
+    EXPECT_LT(samples_split, 2000);
+    EXPECT_GT(most, 1);
+    EXPECT_LE(most, ip.max_substeps * 2);
+  }
+}
+
+TEST(ExactAdaptive, SameInputsSameSubSteps) {
+  const auto mass = lugre_mass();
+  const auto ip = adaptive(1e-4);
+  sim::PlantIntegrator<plant::Inertia> a(mass, ip), b(mass, ip);
+  auto xa = mass.initial_state(), xb = mass.initial_state();
+  for (int k = 0; k < 1000; ++k) {
+    const plant::Inertia::InputVector u(2.0 * std::sin(2.0 * std::numbers::pi * k * 1e-3));
+    ASSERT_EQ(a.advance(xa, u, k * 1e-3, 1e-3), Status::kOk);
+    ASSERT_EQ(b.advance(xb, u, k * 1e-3, 1e-3), Status::kOk);
+  }
+  EXPECT_EQ(a.adaptive_state().substeps, b.adaptive_state().substeps);
+  EXPECT_EQ(a.adaptive_state().rejected, b.adaptive_state().rejected);
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(xa(i), xb(i)) << i;  // bit-identical
+  EXPECT_GT(a.adaptive_state().substeps, 1000);
+}
+
+TEST(ExactAdaptive, RefusesBadSettingsNamingTheKey) {
+  for (const std::string bad : {"loop.integrator.tolerance=0", "loop.integrator.tolerance=nan",
+                                "loop.integrator.max_substeps=0"}) {
+    try {
+      (void)scenario::load("mass_lugre_pid", {"loop.integrator.method=exact_adaptive", bad});
+      ADD_FAILURE() << bad << " was accepted";
+    } catch (const std::exception& e) {
+      EXPECT_NE(std::string(e.what()).find(bad.substr(0, bad.find('='))), std::string::npos) << e.what();
+    }
+  }
+}
+
+namespace {
+
+struct AccuracyCase {
+  const char* name;
+  const char* scenario;
+  std::vector<std::string> overrides;  // study-like settings, ideal sensor, shortened
+  std::vector<std::string> compared;   // signals whose max |difference| is the error
+  const char* metric;                  // the headline metric
+};
+
+std::vector<AccuracyCase> accuracy_cases() {
+  const bool s = sanitized();
+  return {
+      {"rigid body, LuGre (core-lugre-ff/pid)", "mass_lugre_pid",
+       {"loop.sensor.resolution=0", s ? "loop.duration=1" : "loop.duration=2"}, {"theta"}, "rms_error_m"},
+      {"rigid body, Dahl", "mass_lugre_pid",
+       {"loop.sensor.resolution=0", "plant.friction.model=dahl", "plant.friction.dahl.coulomb=1.0",
+        "plant.friction.dahl.tau=0.005", s ? "loop.duration=1" : "loop.duration=2"},
+       {"theta"}, "rms_error_m"},
+      {"rigid body, LuGre (ekbf-rig)", "ekbf_rig",
+       {"loop.sensor.resolution=0", s ? "loop.duration=2" : "loop.duration=4"}, {"theta"}, "rms_error_rad"},
+      {"gear train (ekbf-sim/A4.36mrad_pid)", "ekbf_sim", {s ? "loop.duration=0.2" : "loop.duration=1"}, {"theta"},
+       "rms_error_rad"},
+      {"feed drive (feeddrive/smc)", "feeddrive_circle",
+       {"loop.sensor.resolution=0", s ? "loop.duration=1" : "loop.duration=4"}, {"q_x", "q_y"},
+       "true_contour_error_mean_um"},
+  };
+}
+
+scenario::Outcome run(const AccuracyCase& c, std::vector<std::string> integrator) {
+  std::vector<std::string> o = c.overrides;
+  o.insert(o.end(), integrator.begin(), integrator.end());
+  auto out = scenario::load(c.scenario, o).run(scenario::RunOptions{});
+  EXPECT_TRUE(out.run.ok) << c.name << ": " << out.run.message;
+  return out;
+}
+
+std::string number(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.17g", v);
+  return b;
+}
+
+double error(const AccuracyCase& c, const scenario::Outcome& a, const scenario::Outcome& ref) {
+  double e = 0.0;
+  for (const auto& s : c.compared)
+    e = std::max(e, test_support::max_difference(a.trace.column(s), ref.trace.column(s)));
+  return e;
+}
+
+}  // namespace
+
+TEST(ExactAdaptive, ConvergesToCvodeOnEveryPlant) {
+  const double default_tol = sim::IntegratorParams{}.tolerance;
+  for (const auto& c : accuracy_cases()) {
+    const auto ref = run(c, {"loop.integrator.method=cvode", "loop.integrator.rtol=1e-10", "loop.integrator.atol=1e-12"});
+    const double ref_metric = test_support::metric(ref, c.metric);
+    std::vector<double> errors;
+    std::printf("%s:", c.name);
+    for (double tol : {10.0 * default_tol, default_tol, default_tol / 10.0}) {
+      const auto o = run(c, {"loop.integrator.method=exact_adaptive", "loop.integrator.tolerance=" + number(tol)});
+      errors.push_back(error(c, o, ref));
+      const double rel = std::fabs(test_support::metric(o, c.metric) - ref_metric) / std::fabs(ref_metric);
+      std::printf(" tol %.0e: error %.3e, %s rel. %.2e;", tol, errors.back(), c.metric, rel);
+      if (tol == default_tol) EXPECT_LT(rel, 1e-4) << c.name << ": the accuracy rule at the default tolerance";
+    }
+    std::printf("\n");
+    EXPECT_LT(errors[1], errors[0]) << c.name;
+    EXPECT_LT(errors[2], errors[1]) << c.name;
+  }
+}
