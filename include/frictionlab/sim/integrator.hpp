@@ -14,9 +14,10 @@
 //  exact_adaptive
 //          the `exact` sub-step with the number of sub-steps of each sample chosen by error
 //          control (plant/fixed_step.hpp, exact_adaptive_advance, documents the estimate and the
-//          law): the predictor and corrector passes of a sub-step give the error estimate
-//          e = max over contacts |F̄(pred) − F̄(corr)| / F_scale at no extra cost (F̄ the mean
-//          friction force of a pass, F_scale the contact's largest steady level); a sub-step is
+//          law): per sub-step e = max over contacts of max(|F̄(pred) − F̄(corr)|,
+//          |F(t + h) − F(t)| / 6) / F_scale (F̄ the mean friction force of the predictor and
+//          corrector passes, free; F the force at the sub-step's ends, two evaluations; F_scale
+//          the contact's largest steady level); a sub-step is
 //          kept when e <= `tolerance`, the next is scaled by 0.9 tolerance / e (within 0.2-4),
 //          the proposed step carries over to the next sample (at most one sub-step per sample),
 //          and no sub-step is shorter than period / `max_substeps`. Deterministic (the same
