@@ -6,12 +6,14 @@
 # the waiting ones claims: at most <cores> computing tests at a time, plus one that waits.
 # Without --resource-spec-file (a plain `ctest -j N`) the claims are ignored.
 
-# Claims one "cpu" slot for every test of the calling directory not listed in WAITING.
+# Claims one "cpu" slot for every test of the calling directory that does not carry the label
+# WAITING_LABEL.
 function(frictionlab_tests_claim_a_core)
-  cmake_parse_arguments(arg "" "" "WAITING" ${ARGN})
+  cmake_parse_arguments(arg "" "WAITING_LABEL" "" ${ARGN})
   get_property(tests DIRECTORY PROPERTY TESTS)
   foreach(t IN LISTS tests)
-    if(NOT t IN_LIST arg_WAITING)
+    get_property(labels TEST ${t} PROPERTY LABELS)
+    if(NOT arg_WAITING_LABEL OR NOT arg_WAITING_LABEL IN_LIST labels)
       set_property(TEST ${t} APPEND PROPERTY RESOURCE_GROUPS "cpu:1")
     endif()
   endforeach()

@@ -79,8 +79,6 @@ if(FRICTIONLAB_BUILD_TESTS AND FRICTIONLAB_BUILD_APPS)
                        TIMEOUT 300 LABELS linuxcnc ENVIRONMENT "FRICTIONLAB_CLI=$<TARGET_FILE:frictionlab_cli>")
 endif()
 
-# The HAL sessions wait on a real-time servo thread (3 s of wall time each at almost no CPU); their
-# COST starts the chain (one at a time: RESOURCE_LOCK) at the beginning of the run.
-frictionlab_tests_claim_a_core(WAITING linuxcnc_hal_static linuxcnc_hal_observer linuxcnc_hal_kalman
-  linuxcnc_hal_enable linuxcnc_hal_feedforward linuxcnc_hal_invalid linuxcnc_hal_loadrt linuxcnc_hal_identical
-  linuxcnc_hal_offline linuxcnc_hal_identify)
+# The HAL sessions (label linuxcnc) wait on a real-time servo thread (3 s of wall time each at almost
+# no CPU); their COST starts the chain (one at a time: RESOURCE_LOCK) at the beginning of the run.
+frictionlab_tests_claim_a_core(WAITING_LABEL linuxcnc)
