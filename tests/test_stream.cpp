@@ -292,22 +292,14 @@ TEST(Stream, SignalDuringAStreamedRunRemovesTheTemporaryTrace) {
   std::ofstream(dir / "o" / "trace.csv") << "earlier\n";
   for (const int sig : {SIGINT, SIGTERM}) {
     // 2000 s of 1 ms periods: minutes of work, of which the signal lands in the first seconds.
-    const test_support::Child c = test_support::start(
-        {{FRICTIONLAB_CLI, "run", "mass_lugre_pid", "--set", "loop.duration=2000", "--quiet", "--out", "o"}, dir});
-    bool temporary = false;
-    for (int i = 0; i < 400 && !temporary; ++i) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(25));
-      for (const auto& e : fs::directory_iterator(dir / "o"))
-        temporary = temporary || e.path().filename().string().rfind("trace.csv.tmp.", 0) == 0;
-    }
-    EXPECT_TRUE(temporary) << "the trace is written while the loop runs";
-    ::kill(c.pid, sig);
-    const auto t0 = std::chrono::steady_clock::now();
-    const test_support::Result r = test_support::finish(c);
-    EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(10)) << "stopped at the next row";
-    EXPECT_EQ(r.status, 130) << r.err;
-    EXPECT_NE(r.err.find(sig == SIGINT ? "interrupted (SIGINT)" : "interrupted (SIGTERM)"), std::string::npos)
-        << r.err;
+    test_support::expect_interrupted_with_exit_130(
+        {{FRICTIONLAB_CLI, "run", "mass_lugre_pid", "--set", "loop.duration=2000", "--quiet", "--out", "o"}, dir},
+        [&] {  // the trace is written while the loop runs
+          for (const auto& e : fs::directory_iterator(dir / "o"))
+            if (e.path().filename().string().rfind("trace.csv.tmp.", 0) == 0) return true;
+          return false;
+        },
+        sig);
     EXPECT_EQ(others(dir / "o", {"trace.csv", ".frictionlab.lock"}), std::vector<std::string>{});
     EXPECT_EQ(slurp(dir / "o" / "trace.csv"), "earlier\n");
   }

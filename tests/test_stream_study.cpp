@@ -180,21 +180,14 @@ TEST(StreamStudy, SignalWhileAStudyStreamsItsTracesStopsItWithExit130) {
   for (const int sig : {SIGINT, SIGTERM}) {
     fs::remove_all(dir / "o");
     // 1000 s of 1 ms periods per case: many seconds of work; the signal lands in the first ones.
-    const test_support::Child c = test_support::start({{FRICTIONLAB_CLI, "reproduce", "core-lugre-ff", "--traces", "--jobs",
-                                                        "2", "--quiet", "--set", "loop.duration=1000", "--out", "o"},
-                                                       dir});
-    bool streaming = false;
-    for (int i = 0; i < 400 && !streaming; ++i) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(25));
-      streaming = fs::exists(dir / "o" / "core-lugre-ff" / "traces") && !stream_study::temporaries(dir / "o").empty();
-    }
-    EXPECT_TRUE(streaming) << "the traces are written while the cases run";
-    ::kill(c.pid, sig);
-    const auto t0 = std::chrono::steady_clock::now();
-    const test_support::Result r = test_support::finish(c);
-    EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(10)) << "stopped at the next row";
-    EXPECT_EQ(r.status, 130) << r.err;
-    EXPECT_NE(r.err.find(sig == SIGINT ? "interrupted (SIGINT)" : "interrupted (SIGTERM)"), std::string::npos) << r.err;
+    const test_support::Result r = test_support::expect_interrupted_with_exit_130(
+        {{FRICTIONLAB_CLI, "reproduce", "core-lugre-ff", "--traces", "--jobs", "2", "--quiet", "--set",
+          "loop.duration=1000", "--out", "o"},
+         dir},
+        [&] {  // the traces are written while the cases run
+          return fs::exists(dir / "o" / "core-lugre-ff" / "traces") && !stream_study::temporaries(dir / "o").empty();
+        },
+        sig);
     EXPECT_EQ(r.err.find("core-lugre-ff: pid"), std::string::npos) << "not a failed case: " << r.err;
     EXPECT_EQ(stream_study::temporaries(dir / "o"), std::vector<std::string>{});
     EXPECT_FALSE(fs::exists(dir / "o" / "core-lugre-ff" / "results.json"));

@@ -8,10 +8,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <csignal>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 extern char** environ;
 
@@ -96,6 +98,23 @@ int wait_status(pid_t pid) {
   int st = 0;
   if (::waitpid(pid, &st, 0) != pid) return -1;
   return WIFEXITED(st) ? WEXITSTATUS(st) : kSignalled + WTERMSIG(st);
+}
+
+Result expect_interrupted_with_exit_130(const Spawn& s, const std::function<bool()>& started, int sig) {
+  const Child c = start(s);
+  bool ready = false;
+  for (int i = 0; i < 400 && !ready; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(25));
+    ready = started();
+  }
+  EXPECT_TRUE(ready) << "the program did not reach the state the signal is meant to interrupt";
+  ::kill(c.pid, sig);
+  const auto t0 = std::chrono::steady_clock::now();
+  Result r = finish(c);
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(10)) << "stopped at the next row";
+  EXPECT_EQ(r.status, 130) << r.err;
+  EXPECT_NE(r.err.find(sig == SIGINT ? "interrupted (SIGINT)" : "interrupted (SIGTERM)"), std::string::npos) << r.err;
+  return r;
 }
 
 Result finish(const Child& c) {

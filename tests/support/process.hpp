@@ -53,6 +53,12 @@ std::filesystem::path scratch(const std::string& name);
 // (created when missing).
 Result cli(std::vector<std::string> args, const std::filesystem::path& dir);
 
+// Starts the program, checks `started` every 25 ms (for at most 10 s), then sends `sig` (also
+// when `started` never held, so the test still ends) and fails the test unless the program
+// stops within 10 s with exit 130 and says "interrupted (SIGINT)" or "(SIGTERM)". Returns what
+// it wrote, for the caller's own checks of what it left behind.
+Result expect_interrupted_with_exit_130(const Spawn& s, const std::function<bool()>& started, int sig);
+
 // Peak memory [kB] (ru_maxrss) of a forked child that runs `body` and exits with its return
 // value (4 when it throws); the test fails unless that is 0. The child starts from this
 // process's resident pages, so read nothing large between two measurements. stdout goes to
