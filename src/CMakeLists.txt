@@ -17,6 +17,11 @@ set(FRICTIONLAB_LIBRARY_TARGETS "")
 # The fuzz targets (tests/fuzz) link their own instrumented copies of the parsers in place of the
 # library's, so each parser stays an object of its own in its archive (outside the unity batches).
 set_source_files_properties(core/fields.cpp scenario/scenario.cpp sweep/spec.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+# The estimators' explicit instantiations are compiled one file each: together in one unity batch
+# GCC took 252 s against 185 s for the four apart (it slows down as a unit's fixed-size Eigen
+# instantiations pile up), and apart they keep both cores busy at the start of the build.
+set_source_files_properties(estimate/adaptive_dahl.cpp estimate/friction_kf_rigid_body.cpp estimate/friction_kf_two_body.cpp
+                            estimate/kalman.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 
 # frictionlab_layer(NAME AREAS area... [PUBLIC dep...] [PRIVATE dep...])
 function(frictionlab_layer name)

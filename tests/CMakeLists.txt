@@ -9,9 +9,11 @@ add_library(frictionlab_test_support STATIC support/alloc_guard.cpp support/main
 target_include_directories(frictionlab_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(frictionlab_test_support PUBLIC frictionlab::frictionlab frictionlab_studies GTest::gtest)
 target_compile_definitions(frictionlab_test_support PRIVATE FRICTIONLAB_CLI="$<TARGET_FILE:frictionlab_cli>")  # test_support::cli
-add_dependencies(frictionlab_test_support frictionlab_cli)
 
 file(GLOB FRICTIONLAB_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+# The slowest test file to compile (every filter size against its references) on its own, so that
+# the other core compiles the rest meanwhile.
+set_source_files_properties(test_estimate_kalman.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 # The test files that drive the command line, the scenario loader and the study runner and compute
 # little themselves, compiled apart so that a build may leave them unoptimised (the sanitizer stage:
 # FRICTIONLAB_UNOPTIMISED_TARGETS); they link into the one executable all the same.
@@ -38,8 +40,25 @@ foreach(target frictionlab_tests frictionlab_driver_tests)
   if(FRICTIONLAB_SWEEP_MPI AND MPIEXEC_EXECUTABLE)
     target_compile_definitions(${target} PRIVATE FRICTIONLAB_MPIEXEC="${MPIEXEC_EXECUTABLE}")
   endif()
-  add_dependencies(${target} frictionlab_cli)
 endforeach()
+# The tests run the command line, so linking them needs it built; compiling them does not (an
+# add_dependencies would hold every test object back until the command line is linked, leaving a
+# core idle for minutes in the sanitizer build). A file-level link dependency: Ninja builds it.
+set_property(TARGET frictionlab_tests APPEND PROPERTY LINK_DEPENDS $<TARGET_FILE:frictionlab_cli>)
+# In a GCC build the test code is compiled by clang when it is installed (issue 9: the test
+# command's time). GCC 12 spends 2-3x longer than clang 14 instantiating the tests' many
+# fixed-size Eigen types (test_estimate_kalman.cpp: 174 s against 63 s; all test code: 450 s
+# against 225 s of CPU), while the library, the studies, the command line and the benchmarks, the
+# code users run, stay with the configured compiler and are what the tests link and call. Both
+# compilers give every study's results.json and report byte for byte the same (checked by hand,
+# docs/architecture.md). Off: -DFRICTIONLAB_TESTS_WITH_CLANG=OFF.
+find_program(FRICTIONLAB_CLANGXX NAMES clang++-14 clang++)
+option(FRICTIONLAB_TESTS_WITH_CLANG "compile the test code with clang in a GCC build" ON)
+if(FRICTIONLAB_TESTS_WITH_CLANG AND FRICTIONLAB_CLANGXX AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set(launch ${PROJECT_SOURCE_DIR}/cmake/compile_with.sh ${FRICTIONLAB_CLANGXX} ${CMAKE_CXX_COMPILER} ${CMAKE_CXX_COMPILER_LAUNCHER})
+  set_target_properties(frictionlab_test_support frictionlab_tests frictionlab_driver_tests PROPERTIES
+                        CXX_COMPILER_LAUNCHER "${launch}")
+endif()
 gtest_discover_tests(frictionlab_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit RESOURCE_GROUPS cpu:1)
 set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_SOURCE_DIR}/long_tests.cmake)
 
@@ -98,7 +117,6 @@ add_test(NAME rt_headers_standalone
 set_tests_properties(rt_headers_standalone PROPERTIES LABELS "integration;packaging" COST 40)
 
 # A libFuzzer target for the CSV reader, with Debian's clang when it is installed (tests/fuzz/).
-find_program(FRICTIONLAB_CLANGXX NAMES clang++-14 clang++)
 if(FRICTIONLAB_CLANGXX)
   find_program(FRICTIONLAB_CCACHE ccache)
   if(NOT FRICTIONLAB_CCACHE)
