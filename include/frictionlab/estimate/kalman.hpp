@@ -40,7 +40,8 @@
 // second-order expansion E0 + δ M E0 + δ²/2 M² E0 (cached with E0), error O((‖M̃‖ |δ|)³/6) in
 // the balanced scaling (tests/test_estimate_kalman.cpp measures it against exp(M (L0 + δ))).
 //
-// Everything here is noexcept and allocation-free (fixed-size Eigen). A non-finite result or a
+// Everything here is noexcept and allocation-free (fixed-size Eigen; the off-loop work in a
+// fixed-capacity type, WorkMatrix). A non-finite result or a
 // covariance that is not positive definite where it must be returns Status::kNumericalFailure.
 #include <cmath>
 
@@ -57,28 +58,22 @@ using Vector = Eigen::Matrix<double, N, 1>;
 template <int R, int C>
 using Matrix = Eigen::Matrix<double, R, C>;
 
+// Off-loop work (a discretisation, a propagator's exponential) uses one dynamic-size type with a
+// fixed capacity: every model size shares one compiled exponential, balancing and LU, where each
+// fixed size compiled its own (most of this folder's build time), and nothing is allocated.
+inline constexpr int kMaxWorkSize = 17;  // the (2N + 3)-square Van Loan matrix of N = 7
+using WorkMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kMaxWorkSize, kMaxWorkSize>;
+using WorkVector = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxWorkSize, 1>;
+
 // Matrix exponential by scaling and squaring with a diagonal Padé (6, 6) approximant on
 // ‖A / 2^s‖₁ <= 0.5 (truncation error below 1e-19 relative). Returns NaN for a non-finite A.
+// A square, at most kMaxWorkSize (src/estimate/kalman.cpp).
+WorkMatrix exponential(const WorkMatrix& a) noexcept;
+
 template <int N>
 Matrix<N, N> expm(const Matrix<N, N>& a) noexcept {
-  using M = Matrix<N, N>;
-  const double norm = a.cwiseAbs().colwise().sum().maxCoeff();
-  if (!std::isfinite(norm)) return M::Constant(std::nan(""));
-  int squarings = 0;
-  if (norm > 0.5) squarings = static_cast<int>(std::ceil(std::log2(norm / 0.5)));
-  const M x = a * std::ldexp(1.0, -squarings);
-  M numerator = M::Identity(), denominator = M::Identity(), power = M::Identity();
-  constexpr int q = 6;
-  double c = 1.0;
-  for (int k = 1; k <= q; ++k) {
-    c *= static_cast<double>(q - k + 1) / static_cast<double>(k * (2 * q - k + 1));
-    power = (power * x).eval();
-    numerator += c * power;
-    denominator += ((k % 2) ? -c : c) * power;
-  }
-  M e = denominator.partialPivLu().solve(numerator);
-  for (int i = 0; i < squarings; ++i) e = (e * e).eval();
-  return e;
+  static_assert(N <= kMaxWorkSize);
+  return Matrix<N, N>(exponential(WorkMatrix(a)));
 }
 
 // Exact zero-order-hold discretisation of (A, B, Qc) over T.
@@ -92,19 +87,20 @@ struct Discretisation {
 template <int N, int P>
 Discretisation<N, P> discretise(const Matrix<N, N>& a, const Matrix<N, P>& b, const Matrix<N, N>& qc,
                                 double period) noexcept {
+  static_assert(2 * N <= kMaxWorkSize && N + P <= kMaxWorkSize);
   Discretisation<N, P> d;
-  Matrix<N + P, N + P> m = Matrix<N + P, N + P>::Zero();
-  m.template topLeftCorner<N, N>() = a * period;
-  m.template topRightCorner<N, P>() = b * period;
-  const Matrix<N + P, N + P> em = expm<N + P>(m);
-  d.phi = em.template topLeftCorner<N, N>();
-  d.gamma = em.template topRightCorner<N, P>();
-  Matrix<2 * N, 2 * N> vl = Matrix<2 * N, 2 * N>::Zero();
-  vl.template topLeftCorner<N, N>() = -a * period;
-  vl.template topRightCorner<N, N>() = qc * period;
-  vl.template bottomRightCorner<N, N>() = a.transpose() * period;
-  const Matrix<2 * N, 2 * N> ev = expm<2 * N>(vl);
-  const Matrix<N, N> qd = ev.template bottomRightCorner<N, N>().transpose() * ev.template topRightCorner<N, N>();
+  WorkMatrix m = WorkMatrix::Zero(N + P, N + P);
+  m.topLeftCorner(N, N) = a * period;
+  m.topRightCorner(N, P) = b * period;
+  const WorkMatrix em = exponential(m);
+  d.phi = em.topLeftCorner(N, N);
+  d.gamma = em.topRightCorner(N, P);
+  WorkMatrix vl = WorkMatrix::Zero(2 * N, 2 * N);
+  vl.topLeftCorner(N, N) = -a * period;
+  vl.topRightCorner(N, N) = qc * period;
+  vl.bottomRightCorner(N, N) = a.transpose() * period;
+  const WorkMatrix ev = exponential(vl);
+  const Matrix<N, N> qd = ev.bottomRightCorner(N, N).transpose() * ev.topRightCorner(N, N);
   d.qd = 0.5 * (qd + qd.transpose());
   return d;
 }
@@ -186,29 +182,7 @@ Status kalman_bucy_step(const Model& model, const Matrix<M, N>& h, const Matrix<
 
 // Osborne balancing (radix 2, off the loop): d with D⁻¹ M D balanced (row and column norms of
 // each index within a factor of 2, rows or columns that are zero off the diagonal left alone).
-template <int K>
-Vector<K> balance(const Matrix<K, K>& m) noexcept {
-  Vector<K> d = Vector<K>::Ones();
-  Matrix<K, K> b = m.cwiseAbs();
-  for (int sweep = 0; sweep < 200; ++sweep) {
-    bool changed = false;
-    for (int i = 0; i < K; ++i) {
-      const double c0 = b.col(i).sum() - b(i, i), r0 = b.row(i).sum() - b(i, i);
-      if (!(c0 > 0.0) || !(r0 > 0.0) || !std::isfinite(c0 + r0)) continue;
-      double c = c0, r = r0, f = 1.0;
-      for (int k = 0; k < 2000 && c < 0.5 * r; ++k) c *= 2.0, r *= 0.5, f *= 2.0;
-      for (int k = 0; k < 2000 && c >= 2.0 * r; ++k) c *= 0.5, r *= 2.0, f *= 0.5;
-      if (c + r < 0.95 * (c0 + r0)) {
-        changed = true;
-        d(i) *= f;
-        b.row(i) /= f;
-        b.col(i) *= f;
-      }
-    }
-    if (!changed) break;
-  }
-  return d;
-}
+WorkVector balance(const WorkMatrix& m) noexcept;  // src/estimate/kalman.cpp
 
 // The exact Kalman-Bucy propagator over a length L0 (header comment): the top 2N rows of
 // exp(M L0) and their first two derivatives in L (divided by 1, 2), one measurement.
@@ -227,21 +201,21 @@ template <int N>
 BucyPropagator<N> make_bucy_propagator(const Matrix<N, N>& f, const Matrix<N, 1>& b, const Matrix<N, N>& qc,
                                        const Matrix<1, N>& h, double rc, double length) noexcept {
   constexpr int K = 2 * N + 3;
-  Matrix<K, K> m = Matrix<K, K>::Zero();
-  m.template topLeftCorner<N, N>() = -f;
-  m.template block<N, N>(0, N) = qc;
-  m.template block<N, N>(N, 0) = h.transpose() * h / rc;
-  m.template block<N, N>(N, N) = f.transpose();
-  m.template block<N, 1>(0, 2 * N) = b;
-  m.template block<N, 1>(N, 2 * N + 1) = h.transpose() / rc;
+  static_assert(K <= kMaxWorkSize);
+  WorkMatrix m = WorkMatrix::Zero(K, K);
+  m.topLeftCorner(N, N) = -f;
+  m.block(0, N, N, N) = qc;
+  m.block(N, 0, N, N) = h.transpose() * h / rc;
+  m.block(N, N, N, N) = f.transpose();
+  m.block(0, 2 * N, N, 1) = b;
+  m.block(N, 2 * N + 1, N, 1) = h.transpose() / rc;
   m(2 * N + 1, 2 * N + 2) = 1.0;
-  const Vector<K> d = balance<K>(m);
-  const Matrix<K, K> mb = d.cwiseInverse().asDiagonal() * m * d.asDiagonal();  // D⁻¹ M D
-  const Matrix<K, K> e = expm<K>(mb * length);
-  const Matrix<K, K> e1 = mb * e, e2 = 0.5 * (mb * e1);
-  const auto unscale = [&](const Matrix<K, K>& x) noexcept {  // D x D⁻¹, top 2N rows
-    return typename BucyPropagator<N>::Rows(
-        (d.asDiagonal() * x * d.cwiseInverse().asDiagonal()).template topRows<2 * N>());
+  const WorkVector d = balance(m);
+  const WorkMatrix mb = d.cwiseInverse().asDiagonal() * m * d.asDiagonal();  // D⁻¹ M D
+  const WorkMatrix e = exponential(mb * length);
+  const WorkMatrix e1 = mb * e, e2 = 0.5 * (mb * e1);
+  const auto unscale = [&](const WorkMatrix& x) noexcept {  // D x D⁻¹, top 2N rows
+    return typename BucyPropagator<N>::Rows((d.asDiagonal() * x * d.cwiseInverse().asDiagonal()).topRows(2 * N));
   };
   BucyPropagator<N> prop;
   prop.e0 = unscale(e);
@@ -270,9 +244,8 @@ Status bucy_propagate(const typename BucyPropagator<N>::Rows& e, double length, 
 }
 
 // The sizes the estimators of this folder use (FrictionKf of order 1-3 on RigidBody and TwoBody:
-// N = 3..7; AdaptiveDahl: N = 4, 6) are instantiated once, in src/estimate/kalman.cpp: the two
-// matrix exponentials of `discretise` (N+1 and 2N square) dominate the compile time of every
-// file that builds an estimator, and this keeps them to one.
+// N = 3..7; AdaptiveDahl: N = 4, 6) are instantiated once, in src/estimate/kalman.cpp, so that
+// the files that build an estimator do not compile them again.
 extern template Discretisation<3, 1> discretise<3, 1>(const Matrix<3, 3>&, const Matrix<3, 1>&, const Matrix<3, 3>&,
                                                       double) noexcept;
 extern template Discretisation<4, 1> discretise<4, 1>(const Matrix<4, 4>&, const Matrix<4, 1>&, const Matrix<4, 4>&,
