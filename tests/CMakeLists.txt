@@ -11,9 +11,9 @@ target_link_libraries(frictionlab_test_support PUBLIC frictionlab::frictionlab f
 target_compile_definitions(frictionlab_test_support PRIVATE FRICTIONLAB_CLI="$<TARGET_FILE:frictionlab_cli>")  # test_support::cli
 
 file(GLOB FRICTIONLAB_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
-# The slowest test file to compile (every filter size against its references) on its own, so that
+# The slowest test files to compile (every filter size against its references) each on its own, so that
 # the other core compiles the rest meanwhile.
-set_source_files_properties(test_estimate_kalman.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+set_source_files_properties(test_estimate_kalman.cpp test_estimate_kalman_bucy.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 # The test files that drive the command line, the scenario loader and the study runner and compute
 # little themselves, compiled apart so that a build may leave them unoptimised (the sanitizer stage:
 # FRICTIONLAB_UNOPTIMISED_TARGETS); they link into the one executable all the same.
@@ -47,7 +47,7 @@ endforeach()
 set_property(TARGET frictionlab_tests APPEND PROPERTY LINK_DEPENDS $<TARGET_FILE:frictionlab_cli>)
 # In a GCC build the test code is compiled by clang when it is installed (issue 9: the test
 # command's time). GCC 12 spends 2-3x longer than clang 14 instantiating the tests' many
-# fixed-size Eigen types (test_estimate_kalman.cpp: 174 s against 63 s; all test code: 450 s
+# fixed-size Eigen types (test_estimate_kalman.cpp: 174 s against 63 s; all test code: 434 s
 # against 225 s of CPU), while the library, the studies, the command line and the benchmarks, the
 # code users run, stay with the configured compiler and are what the tests link and call. Both
 # compilers give every study's results.json and report byte for byte the same (checked by hand,

@@ -38,7 +38,7 @@
 // no approximation but rounding. M is balanced (Osborne, powers of two, off the loop) before its
 // exponential: G ~ 1/(R T) and Qc are many decades apart. For a length L0 + δ the rows are the
 // second-order expansion E0 + δ M E0 + δ²/2 M² E0 (cached with E0), error O((‖M̃‖ |δ|)³/6) in
-// the balanced scaling (tests/test_estimate_kalman.cpp measures it against exp(M (L0 + δ))).
+// the balanced scaling (tests/test_estimate_kalman_bucy.cpp measures it against exp(M (L0 + δ))).
 //
 // Everything here is noexcept and allocation-free (fixed-size Eigen; the off-loop work in a
 // fixed-capacity type, WorkMatrix). A non-finite result or a
