@@ -17,9 +17,7 @@
 #include <iostream>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
-#include <chrono>
 
 #include "frictionlab/core/error.hpp"
 #include "frictionlab/io/files.hpp"

@@ -41,8 +41,8 @@
 // the balanced scaling (tests/test_estimate_kalman_bucy.cpp measures it against exp(M (L0 + δ))).
 //
 // Everything here is noexcept and allocation-free (fixed-size Eigen; the off-loop work in a
-// fixed-capacity type, WorkMatrix). A non-finite result or a
-// covariance that is not positive definite where it must be returns Status::kNumericalFailure.
+// fixed-capacity type, WorkMatrix). A non-finite result or a covariance that is not positive
+// definite where it must be returns Status::kNumericalFailure.
 #include <cmath>
 
 #include <Eigen/Cholesky>
