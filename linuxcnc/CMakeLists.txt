@@ -42,7 +42,7 @@ if(FRICTIONLAB_BUILD_TESTS)
     add_test(NAME linuxcnc_hal_${case}
              COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/hal_loop.py ${CMAKE_CURRENT_BINARY_DIR}
                      ${CMAKE_CURRENT_BINARY_DIR}/hal_runs ${case})
-    # one test at a time: they share the module links in /usr/lib/linuxcnc/modules
+    # one test at a time: they share the module copies in /usr/lib/linuxcnc/modules
     set_tests_properties(linuxcnc_hal_${case} PROPERTIES SKIP_RETURN_CODE 77 RESOURCE_LOCK linuxcnc_modules COST 30
                          TIMEOUT 300 LABELS linuxcnc)
   endforeach()

@@ -12,12 +12,15 @@ are deterministic and the checks are on them, never on wall-clock time.
 Usage: hal_loop.py MODULE_DIR WORK_DIR CASE     (CASE: static, observer, kalman, enable,
 feedforward, invalid, loadrt, identical, offline, identify; offline and identify run $FRICTIONLAB_CLI). Exit 0 pass, 1 fail, 77 skipped (LinuxCNC not installed).
 """
+import filecmp
 import json
 import math
 import os
 import shutil
+import stat
 import subprocess
 import sys
+import tempfile
 
 PERIOD = 1e-3          # s, servo thread
 SAMPLES = 3000         # 3 s
@@ -111,14 +114,27 @@ show param flcomp.0.update.tmax
 """
 
 
+def traversable_tempdir():
+    """The system's temporary folder if every folder on its path lets other users through, else /tmp."""
+    base = os.path.realpath(tempfile.gettempdir())
+    p = base
+    while True:
+        if not os.stat(p).st_mode & stat.S_IXOTH:
+            return "/tmp"
+        if p == os.path.dirname(p):
+            return base
+        p = os.path.dirname(p)
+
+
 def run_hal(work, name, text):
     """Runs one HAL session; returns (exit code, stdout text, stderr text, samples or None)."""
     d = os.path.join(work, name)
     shutil.rmtree(d, ignore_errors=True)
     os.makedirs(d)
-    rt = os.path.join(d, "rt")
-    os.makedirs(rt)
-    os.chmod(rt, 0o1777)  # rtapi_app drops to RTAPI_UID and creates its socket here
+    # rtapi_app drops to RTAPI_UID and creates its socket in `rt`, so every folder above it must be
+    # open to that user: not so under a private checkout (a 0700 home or mktemp -d folder).
+    rt = tempfile.mkdtemp(prefix="frictionlab-rtapi-", dir=traversable_tempdir())
+    os.chmod(rt, 0o1777)
     with open(os.path.join(d, "run.hal"), "w") as f:
         f.write(text)
     env = dict(os.environ, RTAPI_UID="65534", RTAPI_FIFO_PATH=os.path.join(rt, "rtapi.sock"))
@@ -130,6 +146,8 @@ def run_hal(work, name, text):
             rc = subprocess.call(cmd, cwd=d, env=env, stdout=out, stderr=err, stdin=subprocess.DEVNULL, timeout=120)
         except subprocess.TimeoutExpired:
             rc = -1
+        finally:
+            shutil.rmtree(rt, ignore_errors=True)
     stdout = open(os.path.join(d, "stdout.txt")).read()
     stderr = "".join(l for l in open(os.path.join(d, "stderr.txt")) if "fallback_uid" not in l)
     path = os.path.join(d, "samples.txt")
@@ -465,12 +483,15 @@ def main():
     if not shutil.which("halrun") or not os.path.isdir(MODULES):
         print("SKIP: LinuxCNC (linuxcnc-uspace) is not installed")
         return 77
+    # rtapi_app loads modules from this folder only, as RTAPI_UID: a copy (not a link into the
+    # build tree, which that user may not be allowed to enter), replaced whole when it changed.
     for m in ("flcomp.so", "flplant.so"):
-        target, link = os.path.join(module_dir, m), os.path.join(MODULES, m)
-        if os.path.realpath(link) != os.path.realpath(target):
-            if os.path.lexists(link):
-                os.remove(link)
-            os.symlink(target, link)  # rtapi_app loads modules from this folder only
+        built, installed = os.path.join(module_dir, m), os.path.join(MODULES, m)
+        if os.path.islink(installed) or not os.path.exists(installed) or not filecmp.cmp(built, installed, shallow=False):
+            tmp = installed + ".tmp"
+            shutil.copyfile(built, tmp)
+            os.chmod(tmp, 0o644)
+            os.replace(tmp, installed)
     os.makedirs(work, exist_ok=True)
     cli = os.environ.get("FRICTIONLAB_CLI", os.path.join(module_dir, "..", "apps", "frictionlab", "frictionlab"))
     cases = {
