@@ -16,6 +16,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -28,6 +30,7 @@
 #include <nlohmann/json.hpp>
 
 #include "frictionlab/io/files.hpp"
+#include "frictionlab/io/process.hpp"
 #include "frictionlab/report/plot.hpp"
 #include "support/process.hpp"
 
@@ -402,6 +405,127 @@ TEST(HardeningIo, PanelWithoutFiniteDataIsDrawnEmpty) {
   EXPECT_TRUE(png_whole(dir / "fig.png"));
   EXPECT_NE(slurp(dir / "fig.svg").find("no finite data"), std::string::npos);
   fs::remove_all(dir);
+}
+
+// A panel on a logarithmic axis with no positive value is drawn empty, with a label saying why
+// (gnuplot itself would refuse it: "all points y value undefined").
+TEST(HardeningIo, LogPanelWithoutPositiveDataIsDrawnEmpty) {
+  if (!report::gnuplot_available()) GTEST_SKIP() << "gnuplot not installed";
+  const fs::path dir = scratch("nopositive");
+  report::Figure f;
+  report::Panel a, b;
+  a.series.push_back({"zero and negative", {1.0, 2.0}, {0.0, -3.0}});
+  a.log_y = true;
+  b.series.push_back({"negative x", {-1.0, -2.0}, {1.0, 2.0}});
+  b.log_x = true;
+  f.panels = {a, b};
+  report::render(f, dir / "fig");
+  EXPECT_TRUE(png_whole(dir / "fig.png"));
+  const std::string svg = slurp(dir / "fig.svg");
+  EXPECT_NE(svg.find("no positive data on a log scale"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+// The real gnuplot, found on PATH before a test puts a fake one first.
+std::string real_gnuplot() {
+  std::stringstream path(std::getenv("PATH") ? std::getenv("PATH") : "");
+  for (std::string d; std::getline(path, d, ':');)
+    if (!d.empty() && ::access((fs::path(d) / "gnuplot").c_str(), X_OK) == 0) return (fs::path(d) / "gnuplot").string();
+  return {};
+}
+
+// PATH with `dir` first while alive (the fake gnuplots below), as it was afterwards.
+struct PathFirst {
+  std::string saved = std::getenv("PATH") ? std::getenv("PATH") : "";
+  explicit PathFirst(const fs::path& dir) { ::setenv("PATH", (dir.string() + ":" + saved).c_str(), 1); }
+  ~PathFirst() { ::setenv("PATH", saved.c_str(), 1); }
+};
+
+report::Figure small_figure(const std::string& title) {
+  report::Figure f;
+  f.title = title;
+  report::Panel p;
+  p.series.push_back({"s", {0, 1, 2}, {1, 3, 2}});
+  f.panels.push_back(p);
+  return f;
+}
+
+// A report's figures are drawn by one gnuplot (the fake one in front of the real one counts its
+// starts), and each comes out as it does drawn on its own.
+TEST(HardeningIo, FiguresOfOneRenderAreDrawnByOneGnuplot) {
+  if (!report::gnuplot_available()) GTEST_SKIP() << "gnuplot not installed";
+  const std::string gnuplot = real_gnuplot();
+  ASSERT_FALSE(gnuplot.empty());
+  const fs::path dir = scratch("together");
+  write_fake_gnuplot(dir / "bin", "echo started >> \"$COUNT\"; exec '" + gnuplot + "' \"$@\"");
+  ::setenv("COUNT", (dir / "count").c_str(), 1);
+  const std::vector<std::string> titles{"first", "second", "third"};
+  {
+    const PathFirst path(dir / "bin");
+    std::vector<report::PreparedFigure> figures;
+    for (const auto& t : titles) figures.push_back(report::prepare(small_figure(t), dir / "together" / t));
+    report::render(figures);
+  }
+  ::unsetenv("COUNT");
+  EXPECT_EQ(slurp(dir / "count"), "started\n");
+  for (const auto& t : titles) {
+    report::render(small_figure(t), dir / "alone" / t);  // the real gnuplot, one figure
+    EXPECT_TRUE(png_whole(dir / "together" / (t + ".png"))) << t;
+    EXPECT_EQ(slurp(dir / "together" / (t + ".png")), slurp(dir / "alone" / (t + ".png"))) << t;
+    EXPECT_TRUE(svg_whole(dir / "together" / (t + ".svg"))) << t;
+    EXPECT_NE(slurp(dir / "together" / (t + ".svg")).find(">" + t + "<"), std::string::npos) << t;
+  }
+  EXPECT_TRUE(temporaries(dir).empty());
+  fs::remove_all(dir);
+}
+
+// When gnuplot refuses one figure of several, the message names that figure's file and none of
+// the figures is written (all or none), nor any temporary file left.
+TEST(HardeningIo, AFigureGnuplotRefusesIsNamedAndNoneOfItsBatchIsWritten) {
+  if (!report::gnuplot_available()) GTEST_SKIP() << "gnuplot not installed";
+  const std::string gnuplot = real_gnuplot();
+  ASSERT_FALSE(gnuplot.empty());
+  const fs::path dir = scratch("refused");
+  // Refuses any script that draws the figure titled "broken", from a file or from its stdin.
+  write_fake_gnuplot(dir / "bin", "script=$(mktemp); if [ $# -gt 0 ]; then cat \"$1\" > \"$script\"; else cat > \"$script\"; fi\n"
+                                  "if grep -q \"title 'broken'\" \"$script\"; then rm -f \"$script\"; echo 'line 7: refused' >&2; exit 1; fi\n"
+                                  "exec '" + gnuplot + "' \"$script\"");
+  std::vector<report::PreparedFigure> figures;
+  for (const char* t : {"fine", "broken", "also_fine"}) figures.push_back(report::prepare(small_figure(t), dir / "out" / t));
+  std::string message;
+  {
+    const PathFirst path(dir / "bin");
+    try {
+      report::render(figures);
+    } catch (const std::runtime_error& e) {
+      message = e.what();
+    }
+  }
+  EXPECT_NE(message.find("gnuplot failed for " + (dir / "out" / "broken.png").string() + ": line 7: refused"),
+            std::string::npos) << message;
+  EXPECT_EQ(strays(dir / "out", {}), std::vector<std::string>{});  // no figure, no temporary file
+  fs::remove_all(dir);
+}
+
+// A program is given our files as its descriptors 3, 4, ... in the order named, even when their
+// numbers collide with those it receives them as (passed here in reverse).
+TEST(HardeningIo, ProgramsReceiveTheFilesPassedToThemInOrder) {
+  std::FILE* a = std::tmpfile();
+  std::FILE* b = std::tmpfile();
+  ASSERT_TRUE(a && b);
+  const ProcessResult r =
+      run_program({"/bin/sh", "-c", "echo to-three >&3 && echo to-four >&4"}, -1, -1, {fileno(b), fileno(a)});
+  EXPECT_TRUE(r.ok()) << r.error;
+  const auto read_all = [](std::FILE* f) {
+    std::rewind(f);
+    std::string s;
+    for (int c; (c = std::fgetc(f)) != EOF;) s += static_cast<char>(c);
+    return s;
+  };
+  EXPECT_EQ(read_all(b), "to-three\n");
+  EXPECT_EQ(read_all(a), "to-four\n");
+  std::fclose(a);
+  std::fclose(b);
 }
 
 // When every case of a study fails, results.json and report.md are still written, with the

@@ -58,6 +58,7 @@ int run_scenario(const RunArgs& a) {
   j["version"] = kVersion;
   write_file_atomic(out / "summary.json", j.dump(2) + "\n");
   written.emplace_back("summary.json");
+  std::vector<report::PreparedFigure> figures;
   for (const auto& [stem, fig] : o.figures) {
     if (!o.run.ok) {  // a previous run's figures must not sit beside this run's trace
       for (const char* ext : {".png", ".svg"}) {
@@ -67,13 +68,14 @@ int run_scenario(const RunArgs& a) {
           std::cerr << "removed " << old.string() << " (a previous run's figure)\n";
       }
     } else if (report::gnuplot_available()) {
-      report::render(fig, out / stem);
+      figures.push_back(report::prepare(fig, out / stem));
       written.emplace_back(stem + ".png");
       written.emplace_back(stem + ".svg");
     } else {
       std::cerr << "warning: gnuplot not found; figure " << stem << " skipped\n";
     }
   }
+  report::render(figures);  // all in one gnuplot
   write_manifest(out, written, command_line(a));  // last: names the files this run wrote
   if (o.run.ok)  // a failed run's partial metrics are in summary.json beside ok: false, not on stdout
     for (const auto& e : o.metrics.entries()) std::cout << fmt::format("{:<32} {}\n", e.metric.name, e.value);

@@ -17,7 +17,8 @@ extern char** environ;
 
 namespace frictionlab {
 
-ProcessResult run_program(const std::vector<std::string>& argv, int stdin_fd, int stdout_fd) {
+ProcessResult run_program(const std::vector<std::string>& argv, int stdin_fd, int stdout_fd,
+                          const std::vector<int>& extra_fds) {
   ProcessResult r;
   if (argv.empty()) {
     r.error = "no program named";
@@ -34,6 +35,23 @@ ProcessResult run_program(const std::vector<std::string>& argv, int stdin_fd, in
   posix_spawn_file_actions_adddup2(&actions, stdin_fd >= 0 ? stdin_fd : null_fd, 0);
   posix_spawn_file_actions_adddup2(&actions, stdout_fd >= 0 ? stdout_fd : null_fd, 1);
   posix_spawn_file_actions_adddup2(&actions, fileno(err), 2);
+  // The child's dup2 calls run in order: each source is first copied above every target
+  // (3 .. 3 + n - 1), so that no earlier dup2 overwrites a later one's source. The copies are
+  // close-on-exec; the targets are not.
+  std::vector<int> sources;
+  for (std::size_t i = 0; i < extra_fds.size(); ++i) {
+    const int copy = ::fcntl(extra_fds[i], F_DUPFD_CLOEXEC, static_cast<int>(3 + extra_fds.size()));
+    if (copy < 0) {
+      r.error = std::string("cannot pass a file to ") + argv[0] + ": " + std::strerror(errno);
+      for (int fd : sources) ::close(fd);
+      posix_spawn_file_actions_destroy(&actions);
+      if (null_fd >= 0) ::close(null_fd);
+      std::fclose(err);
+      return r;
+    }
+    sources.push_back(copy);
+    posix_spawn_file_actions_adddup2(&actions, copy, static_cast<int>(3 + i));
+  }
   std::vector<char*> args;
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
@@ -41,6 +59,7 @@ ProcessResult run_program(const std::vector<std::string>& argv, int stdin_fd, in
   const int rc = ::posix_spawnp(&pid, args[0], &actions, nullptr, args.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   if (null_fd >= 0) ::close(null_fd);
+  for (int fd : sources) ::close(fd);
   if (rc != 0) {
     std::fclose(err);
     r.error = "cannot run " + argv[0] + ": " + std::strerror(rc);

@@ -75,10 +75,18 @@ void ReportBuilder::figure(const std::string& stem, const report::Figure& f, con
     std::cerr << "warning: gnuplot not found; figure " << stem << " skipped\n";
     return;
   }
-  report::render(f, dir_ / stem);
-  files_.emplace_back(stem + ".png");
-  files_.emplace_back(stem + ".svg");
+  queued_.push_back(report::prepare(f, dir_ / stem));
   md_ += fmt::format("![{}]({}.svg)\n\n*{}*\n\n", f.title, stem, caption);
+}
+
+void ReportBuilder::draw_figures() {
+  std::vector<report::PreparedFigure> figures = std::move(queued_);
+  queued_.clear();
+  report::render(figures);
+  for (const auto& f : figures) {
+    files_.push_back(f.stem.lexically_relative(dir_).string() + ".png");
+    files_.push_back(f.stem.lexically_relative(dir_).string() + ".svg");
+  }
 }
 
 void register_study(Study s) {
@@ -318,6 +326,15 @@ bool write_study(const Study& study, std::vector<CaseResult>& results, const Opt
     rb.markdown(fmt::format("**The report could not be built from these results:** {}", e.what()));
     std::cerr << "error: " << study.name << ": the report could not be built: " << e.what() << "\n";
     if (failed.empty()) failed.push_back(e.what());
+  }
+  try {
+    rb.draw_figures();
+  } catch (const Interrupted&) {
+    throw;
+  } catch (const std::exception& e) {
+    rb.markdown(fmt::format("**The figures could not be drawn:** {}", e.what()));
+    std::cerr << "error: " << study.name << ": the figures could not be drawn: " << e.what() << "\n";
+    failed.push_back(e.what());
   }
 
   nlohmann::json j;

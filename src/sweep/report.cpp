@@ -331,6 +331,7 @@ void write_report(const fs::path& db, const fs::path& out) {
     if (!r.ok && failures.size() < 20) failures.push_back(fmt::format("case {}: {}", r.index, r.message));
   if (!failures.empty())
     rb.markdown(fmt::format("**Failed cases** ({} in all, first {}):\n\n- {}", counts.failed, failures.size(), fmt::join(failures, "\n- ")));
+  rb.draw_figures();
   write_file_atomic(out / "report.md", rb.markdown_text());
 }
 

@@ -38,9 +38,23 @@ struct Figure {
   int panel_height_px = 320;
 };
 
-// Writes stem.png and stem.svg. Throws std::runtime_error with gnuplot's message on failure.
+// A figure as gnuplot commands, to be drawn to stem.png and stem.svg: what drawing needs of it,
+// far smaller than the Figure (a report queues its figures this way and draws them together).
 // Series longer than max_points are decimated by taking every k-th point (plots only; data files
-// keep every sample).
+// keep every sample). Throws std::invalid_argument for a malformed series.
+struct PreparedFigure {
+  std::filesystem::path stem;
+  int width_px = 0, height_px = 0;
+  std::string data;  // the series, as datablocks
+  std::string body;  // what draws them, after `set terminal` and `set output`
+};
+PreparedFigure prepare(const Figure& figure, const std::filesystem::path& stem, std::size_t max_points = 4000);
+
+// Writes stem.png and stem.svg of every figure, all or none, with one gnuplot process for all of
+// them (its start-up, mostly fonts, costs about as much as drawing a figure). When that fails,
+// each figure is drawn again on its own, so the message names the file at fault. Throws
+// std::runtime_error with gnuplot's message, OutputRefused, Interrupted.
+void render(const std::vector<PreparedFigure>& figures);
 void render(const Figure& figure, const std::filesystem::path& stem, std::size_t max_points = 4000);
 
 // Whether gnuplot is available on PATH (figures are skipped with a warning otherwise).

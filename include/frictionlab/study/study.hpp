@@ -73,7 +73,10 @@ class ReportBuilder {
   explicit ReportBuilder(std::filesystem::path dir, bool print_tables = true);
   void markdown(const std::string& text);                 // a paragraph or heading
   void table(const Table& t);                             // Markdown + stdout
+  // Queued (as gnuplot commands, see report::prepare) and drawn by draw_figures, all in one
+  // gnuplot: report.md refers to it from here on.
   void figure(const std::string& stem, const report::Figure& f, const std::string& caption);
+  void draw_figures();  // throws what report::render throws; none of the queued files is then written
   nlohmann::json& json() { return extra_; }               // study-level extras for results.json
   const std::filesystem::path& dir() const { return dir_; }
   std::string markdown_text() const { return md_; }
@@ -82,6 +85,7 @@ class ReportBuilder {
  private:
   std::filesystem::path dir_;
   std::vector<std::filesystem::path> files_;
+  std::vector<report::PreparedFigure> queued_;
   bool print_;
   std::string md_;
   nlohmann::json extra_ = nlohmann::json::object();
