@@ -85,8 +85,9 @@ inline ExactStep advance_exact(const ClassicDahlParams& p, const ClassicDahlStat
     w1 = w_mean = 0.0;
   } else if (p.exponent == 1.0) {
     const double x = k * distance;
-    w1 = w0 * (1.0 - one_minus_exp(x));
-    w_mean = w0 * one_minus_exp_over_x(x);
+    const Relaxation r = relaxation(x);
+    w1 = w0 * r.left;
+    w_mean = w0 * r.mean;
   } else {
     // |w|^{1−α} falls linearly in s: |w(s)| = |w0| (1 − u s/S)^β, β = 1/(1 − α).
     const double a = std::fabs(w0), alpha = p.exponent;

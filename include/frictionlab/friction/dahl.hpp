@@ -52,12 +52,26 @@ inline double one_minus_exp_over_x(double x) noexcept {
   return -std::expm1(-x) / x;
 }
 
+// A first-order relaxation over a step of x time constants: exp(-x), the part left at the end,
+// and (1 - exp(-x)) / x, the mean of the part gone; the same values as 1 - one_minus_exp(x) and
+// one_minus_exp_over_x(x) from one expm1 (an exact step needs both; libm's expm1 was a sixth of
+// a study's time, called twice).
+struct Relaxation {
+  double left;  // exp(-x) as 1 - (1 - exp(-x))
+  double mean;  // (1 - exp(-x)) / x
+};
+inline Relaxation relaxation(double x) noexcept {
+  const double gone = one_minus_exp(x);
+  return {1.0 - gone, x < 1e-8 ? 1.0 - 0.5 * x : std::isinf(x) ? 0.0 : gone / x};
+}
+
 inline ExactStep advance_exact(const DahlParams& p, const DahlState& s, double v, double level,
                                double h) noexcept {
   const double f_ss = target(p, v, level);
   const double x = h / p.tau;
   const double d0 = s.force - f_ss;
-  return {f_ss + d0 * (1.0 - one_minus_exp(x)), f_ss + d0 * one_minus_exp_over_x(x)};
+  const Relaxation r = relaxation(x);
+  return {f_ss + d0 * r.left, f_ss + d0 * r.mean};
 }
 
 }  // namespace frictionlab::friction

@@ -186,8 +186,9 @@ inline double advance_exact(const GmsParams& p, GmsState& s, double v, double le
       continue;
     }
     const double d0 = f0 - target;
-    s.force[b] = target + d0 * (1.0 - one_minus_exp(relax));
-    mean += target + d0 * one_minus_exp_over_x(relax);
+    const Relaxation r = relaxation(relax);
+    s.force[b] = target + d0 * r.left;
+    mean += target + d0 * r.mean;
     s.slip[b] = sg;
   }
   return mean;

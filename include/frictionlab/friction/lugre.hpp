@@ -106,8 +106,9 @@ inline ExactStep advance_exact(const LuGreParams& p, const LuGreState& s, double
     x = std::numeric_limits<double>::infinity();
   }
   const double d0 = s.z - z_ss;
-  const double z1 = z_ss + d0 * (1.0 - one_minus_exp(x));
-  const double z_mean = z_ss + d0 * one_minus_exp_over_x(x);
+  const Relaxation r = relaxation(x);
+  const double z1 = z_ss + d0 * r.left;
+  const double z_mean = z_ss + d0 * r.mean;
   return {z1, p.sigma0 * z_mean + p.sigma1 * (z1 - s.z) / h + p.sigma2 * v};
 }
 
