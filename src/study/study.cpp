@@ -177,8 +177,8 @@ std::vector<Planned> plan(const std::vector<const Study*>& chosen, const Options
 
 // A case's expected cost in plant sub-steps, from its parameters: loop.duration / control_period
 // x sub-steps (a CVODE period costs about 160 exact sub-steps, docs/performance.md), times the
-// runs of a constant-velocity sweep. Only an order for scheduling: longest first, so that the
-// last case to finish is a short one; results never depend on it.
+// runs of a constant-velocity sweep. Only an order for scheduling: longest first within a study,
+// so that a study's last case to finish is a short one; results never depend on it.
 double expected_cost(const nlohmann::json& p) {
   if (!p.contains("loop") || !p["loop"].is_object()) return 0.0;
   const auto& loop = p["loop"];
@@ -391,13 +391,20 @@ int reproduce(const std::vector<std::string>& names, const Options& options) {
   std::vector<Task> tasks;
   for (std::size_t s = 0; s < planned.size(); ++s)
     for (std::size_t k = 0; k < planned[s].cases.size(); ++k) tasks.push_back({s, k});
-  {  // longest first (stable: equal costs keep list order)
+  // Study by study, in report order, and longest first within each (stable: equal costs keep list
+  // order). Study-major keeps memory down: a study's kept traces live until its report, and the
+  // reports go in study order, so cases dealt longest first across all studies held every
+  // study's kept traces until the first study's short last case (reproduce, --jobs 2: 79-81 MB
+  // peak against 69 MB, the same wall time).
+  {
     std::vector<double> cost(tasks.size());
     for (std::size_t i = 0; i < tasks.size(); ++i)
       cost[i] = expected_cost(planned[tasks[i].study].scenarios[tasks[i].index].parameters);
     std::vector<std::size_t> order(tasks.size());
     for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cost[a] > cost[b]; });
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return tasks[a].study != tasks[b].study ? tasks[a].study < tasks[b].study : cost[a] > cost[b];
+    });
     std::vector<Task> sorted;
     for (std::size_t i : order) sorted.push_back(tasks[i]);
     tasks = std::move(sorted);
