@@ -276,6 +276,61 @@ TEST(StreamSweep, PeakMemoryOfASweepWithTracesIsFlatWhenItsCasesAreTenTimesLonge
 // Recorder::keep_only (issue 14: a study keeps only the signals its report reads): the named
 // columns stay, in their order, with their rows; a name not recorded is refused and nothing is
 // dropped.
+// record_only: full rows pushed, only the named columns stored, the same values as a full
+// recorder's; refused once columns exist or while streaming; duplicates still caught.
+TEST(StreamStudy, RecordOnlyStoresTheNamedColumnsOfFullRows) {
+  const std::vector<std::string> keep{"f", "t", "never_declared"};
+  sim::Recorder full, some;
+  some.record_only(keep);
+  for (sim::Recorder* r : {&full, &some}) {
+    r->add("t", "s");
+    r->add("x", "m");
+    r->add("f", "N");
+  }
+  EXPECT_THROW(some.add("x", "m"), InvalidParameter);  // left out, but declared
+  for (int i = 0; i < 5; ++i)
+    for (sim::Recorder* r : {&full, &some}) r->push(std::vector<double>{0.1 * i, 1.0 * i, 3.0 * i});
+  EXPECT_THROW(some.push(std::vector<double>{1.0, 2.0}), InvalidParameter);  // one value per declared column
+  EXPECT_THROW(some.add("late", "-"), InvalidParameter);
+  EXPECT_EQ(some.names(), (std::vector<std::string>{"t", "f"}));
+  EXPECT_EQ(some.units(), (std::vector<std::string>{"s", "N"}));
+  EXPECT_EQ(some.rows(), 5u);
+  EXPECT_EQ(some.column("t"), full.column("t"));
+  EXPECT_EQ(some.column("f"), full.column("f"));
+  EXPECT_THROW((void)some.column("x"), InvalidParameter);
+  EXPECT_THROW(full.record_only(keep), std::logic_error);
+  sim::Recorder streaming;
+  const std::filesystem::path dir = scratch("record_only");
+  streaming.stream_to(dir / "trace.csv");
+  EXPECT_THROW(streaming.record_only(keep), std::logic_error);
+  sim::Recorder selected;
+  selected.record_only(keep);
+  EXPECT_THROW(selected.stream_to(dir / "trace2.csv"), std::logic_error);
+  streaming.release();
+  std::filesystem::remove_all(dir);
+}
+
+// A seed 001 case recording only the report's columns, or nothing (an unkept case: its metrics
+// are computed online), has the same metrics, and the kept columns of the full trace.
+TEST(StreamStudy, ASeed001CaseRecordingLessHasTheSameMetricsAndColumns) {
+  const scenario::Scenario s = scenario::load("ekbf_sim", {"loop.duration=0.3"});
+  const scenario::Outcome full = scenario::run(s);
+  const std::vector<std::string> columns{"t", full.trace.names().back()};
+  scenario::RunOptions only;
+  only.record_only = columns;
+  only.figures = false;  // the kind's own figures read other signals
+  scenario::RunOptions none;
+  none.keep_trace = false;
+  const scenario::Outcome some = scenario::run(s, only), nothing = scenario::run(s, none);
+  ASSERT_TRUE(full.run.ok && some.run.ok && nothing.run.ok) << some.run.message << nothing.run.message;
+  EXPECT_GT(full.trace.columns(), 2u);
+  EXPECT_EQ(some.trace.names(), columns);
+  for (const auto& c : columns) EXPECT_EQ(some.trace.column(c), full.trace.column(c)) << c;
+  EXPECT_EQ(nothing.trace.columns(), 0u);
+  EXPECT_EQ(scenario::metrics_json(some.metrics), scenario::metrics_json(full.metrics));
+  EXPECT_EQ(scenario::metrics_json(nothing.metrics), scenario::metrics_json(full.metrics));
+}
+
 TEST(StreamStudy, KeepOnlyKeepsTheNamedColumnsAndRefusesAMissingOne) {
   sim::Recorder r;
   r.add("t", "s");

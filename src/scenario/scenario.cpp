@@ -416,6 +416,7 @@ std::string describe_kind(const std::string& kind) {
 Outcome new_outcome(const RunOptions& options) {
   Outcome o;
   if (!options.stream_trace.empty()) o.trace.stream_to(options.stream_trace, options.held_rows);
+  else if (!options.record_only.empty()) o.trace.record_only(options.record_only);
   return o;
 }
 

@@ -120,9 +120,17 @@ Recorder& Recorder::operator=(Recorder&& other) noexcept {
     units_ = std::move(other.units_);
     data_ = std::move(other.data_);
     stream_ = std::move(other.stream_);
+    only_ = std::move(other.only_);
+    slot_ = std::move(other.slot_);
+    left_out_ = std::move(other.left_out_);
+    pushed_ = other.pushed_;
     other.names_.clear();
     other.units_.clear();
     other.data_.clear();
+    other.only_.clear();
+    other.slot_.clear();
+    other.left_out_.clear();
+    other.pushed_ = 0;
   }
   return *this;
 }
@@ -133,6 +141,16 @@ void Recorder::release() noexcept {
   data_.clear();
   names_.clear();
   units_.clear();
+  only_.clear();
+  slot_.clear();
+  left_out_.clear();
+  pushed_ = 0;
+}
+
+void Recorder::record_only(std::span<const std::string> names) {
+  if (!names_.empty() || !left_out_.empty()) throw std::logic_error("recorder: record_only() after columns were declared");
+  if (stream_) throw std::logic_error("recorder: record_only() while streaming");
+  only_.assign(names.begin(), names.end());
 }
 
 void Recorder::keep_only(std::span<const std::string> keep) {
@@ -154,10 +172,23 @@ void Recorder::keep_only(std::span<const std::string> keep) {
   names_.resize(to);
   units_.resize(to);
   data_.resize(to);
+  only_.clear();  // a row pushed from now on has one value per kept column, as without a selection
+  slot_.clear();
+  left_out_.clear();
 }
 
 int Recorder::add(std::string_view name, std::string_view unit) {
-  if (index(name) >= 0) throw InvalidParameter(fmt::format("recorder: signal '{}' declared twice", name));
+  if (index(name) >= 0 || std::find(left_out_.begin(), left_out_.end(), name) != left_out_.end())
+    throw InvalidParameter(fmt::format("recorder: signal '{}' declared twice", name));
+  if (!only_.empty()) {
+    if (pushed_ > 0) throw InvalidParameter("recorder: columns must be declared before rows");
+    if (std::find(only_.begin(), only_.end(), name) == only_.end()) {
+      left_out_.emplace_back(name);
+      slot_.push_back(-1);
+      return -1;
+    }
+    slot_.push_back(static_cast<int>(names_.size()));
+  }
   names_.emplace_back(name);
   units_.emplace_back(unit);
   data_.emplace_back();
@@ -181,6 +212,14 @@ void Recorder::reserve(std::size_t rows) {
 }
 
 void Recorder::push(std::span<const double> values) {
+  if (!only_.empty()) {  // never streaming (record_only and stream_to refuse each other)
+    if (values.size() != slot_.size())
+      throw InvalidParameter(fmt::format("recorder: row of {} values for {} columns", values.size(), slot_.size()));
+    for (std::size_t i = 0; i < values.size(); ++i)
+      if (slot_[i] >= 0) data_[static_cast<std::size_t>(slot_[i])].push_back(values[i]);
+    ++pushed_;
+    return;
+  }
   if (values.size() != data_.size())
     throw InvalidParameter(fmt::format("recorder: row of {} values for {} columns", values.size(), data_.size()));
   if (!stream_) {
@@ -215,6 +254,7 @@ void Recorder::stream_to(const std::filesystem::path& target, std::size_t held_r
   if (held_rows < 2 || held_rows % 2 != 0)
     throw std::logic_error(fmt::format("recorder: held_rows must be even and >= 2, got {}", held_rows));
   if (rows() > 0 || stream_) throw std::logic_error("recorder: stream_to() after rows were recorded");
+  if (!only_.empty()) throw std::logic_error("recorder: stream_to() after record_only() (a trace file has every column)");
   check_replaceable(target);
   stream_ = std::make_shared<Stream>(target, held_rows);
 }

@@ -252,6 +252,9 @@ void run_case(Planned& p, std::size_t k, const Options& options, CaseResult& r) 
       ro.figures = false;
     }
   }
+  // Only what the report reads is recorded (the rest would be dropped at the end, below); a trace
+  // file has every column.
+  if (c.keep_trace && !options.traces) ro.record_only = c.trace_columns;
   r.spec = c;
   const auto failed = [&](const std::exception& e) {
     r.outcome = scenario::Outcome{};

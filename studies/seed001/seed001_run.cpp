@@ -111,7 +111,9 @@ scenario::Outcome simulate_stack(const Plant& plant, const Config<PlantParams>& 
   control::CompensatedPid<Compensator> stack(c.control, std::move(compensator));
   scenario::Outcome out = scenario::new_outcome(o);
   OnlineMetrics online(c.metrics);
-  out.run = sim::simulate(plant, stack, c.loop, &out.trace, online);
+  // Every metric is computed online: a case whose trace nobody reads records none (a study's
+  // unkept cases: 11 MB per ekbf-sim case, reused by the worker's pool but still touched).
+  out.run = sim::simulate(plant, stack, c.loop, o.keep_trace ? &out.trace : nullptr, online);
   online.set(out);
   if (o.keep_trace && o.figures) add_figures(out);
   return out;

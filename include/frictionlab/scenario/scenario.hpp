@@ -54,6 +54,10 @@ struct RunOptions {
   bool figures = true;     // false: leave Outcome::figures empty (a study whose report draws its own)
   std::filesystem::path stream_trace;          // empty: the trace is kept in memory
   std::size_t held_rows = sim::kDefaultHeldRows;  // rows a streamed trace holds for figures
+  // Non-empty, for a trace kept in memory: only these signals are recorded (sim::Recorder::
+  // record_only); metrics are computed online all the same. For a caller that reads only them
+  // (with figures = false, unless it names the signals the kind's figures draw).
+  std::vector<std::string> record_only;
 };
 
 // An empty Outcome whose trace streams to options.stream_trace when that is set (throws like

@@ -59,8 +59,16 @@ class Recorder {
   Recorder& operator=(Recorder&& other) noexcept;
   ~Recorder() { release(); }
 
-  // Declares a column; returns its index. Throws InvalidParameter on a duplicate name.
+  // Declares a column; returns its index, or -1 when record_only() leaves it out. Throws
+  // InvalidParameter on a duplicate name.
   int add(std::string_view name, std::string_view unit);
+  // Before any column is declared: of the columns declared next, only those named here get
+  // memory; push() still takes a value for every declared column and drops the others. For a
+  // trace read afterwards only for a few signals (a study's figures), so that the others never
+  // take memory (keep_only drops them at the end instead). Names never declared are no error
+  // here (column() then names them). Throws std::logic_error after a column was declared or
+  // while streaming (a trace file has every column).
+  void record_only(std::span<const std::string> names);
   // Room for `rows` rows in every declared column, from this thread's pool where it can.
   void reserve(std::size_t rows);
   // Empties the recorder (no columns, no rows) and gives its column memory to this thread's pool.
@@ -119,6 +127,12 @@ class Recorder {
   std::vector<std::string> names_;
   std::vector<std::string> units_;
   std::vector<std::vector<double>> data_;
+  // record_only(): the names to keep; per declared column its index in data_ or -1 (filled only
+  // while a selection is set); the names declared and left out (for the duplicate check).
+  std::vector<std::string> only_;
+  std::vector<int> slot_;
+  std::vector<std::string> left_out_;
+  std::size_t pushed_ = 0;  // rows pushed under a selection (a selection may leave no column)
 };
 
 }  // namespace frictionlab::sim
