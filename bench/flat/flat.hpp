@@ -68,11 +68,12 @@ FlatBaseline make_flat_baseline(const std::string& study, const std::string& cas
     run_flat(c, tr);
     return metric(tr);
   };
-  b.check = [s, c, run_flat, compare, keep = spec.keep_trace](std::string& report) {
+  b.check = [s, c, run_flat, compare](std::string& report) {
     Trace tr;
     run_flat(c, tr);
-    scenario::RunOptions ro;
-    ro.keep_trace = keep;
+    scenario::RunOptions ro;  // the trajectory is compared: recorded whether or not the study keeps it
+    ro.keep_trace = true;
+    ro.figures = false;
     return compare(s.run(ro), tr, report);
   };
   return b;
