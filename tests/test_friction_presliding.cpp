@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -56,6 +57,22 @@ TEST(StribeckShape, DefaultIsBitIdenticalToTheExponentialFormula) {
     const double q = v / l.stribeck_velocity;
     EXPECT_EQ(strength(l, v), 1.0 + 0.5 * std::exp(-q * q)) << v;
   }
+}
+
+// The drop skips exp where it underflows to 0 (kExpUnderflowArgument): the same bits as exp
+// itself on both sides of the threshold and far beyond it, for both exponent paths.
+TEST(StribeckShape, DropWithoutTheUnderflowPathIsExpBitForBit) {
+  std::vector<double> arguments{0.0, 1.0, 708.0, 744.4, 745.13, 745.1332, 745.134, 745.2, 745.9, 746.0,
+                                746.0000001, 1e4, 1e300, std::numeric_limits<double>::infinity()};
+  for (double p = 740.0; p < 750.0; p += 0.001) arguments.push_back(p);
+  for (double p : arguments) {
+    const double r = std::sqrt(p);
+    EXPECT_EQ(stribeck_drop(StribeckShape::kExponential, r, 2.0), std::exp(-(r * r))) << p;
+    EXPECT_EQ(stribeck_drop(StribeckShape::kExponential, -r, 2.0), std::exp(-(r * r))) << p;
+    const double r15 = std::pow(p, 1.0 / 1.5);
+    EXPECT_EQ(stribeck_drop(StribeckShape::kExponential, r15, 1.5), std::exp(-std::pow(r15, 1.5))) << p;
+  }
+  EXPECT_TRUE(std::isnan(stribeck_drop(StribeckShape::kExponential, std::nan(""), 2.0)));
 }
 
 TEST(StribeckShape, RationalStaticMapAndLuGreMatchTheirFormulas) {
