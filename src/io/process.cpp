@@ -43,11 +43,7 @@ ProcessResult run_program(const std::vector<std::string>& argv, int stdin_fd, in
     const int copy = ::fcntl(extra_fds[i], F_DUPFD_CLOEXEC, static_cast<int>(3 + extra_fds.size()));
     if (copy < 0) {
       r.error = std::string("cannot pass a file to ") + argv[0] + ": " + std::strerror(errno);
-      for (int fd : sources) ::close(fd);
-      posix_spawn_file_actions_destroy(&actions);
-      if (null_fd >= 0) ::close(null_fd);
-      std::fclose(err);
-      return r;
+      break;
     }
     sources.push_back(copy);
     posix_spawn_file_actions_adddup2(&actions, copy, static_cast<int>(3 + i));
@@ -56,10 +52,15 @@ ProcessResult run_program(const std::vector<std::string>& argv, int stdin_fd, in
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
   ::pid_t pid = 0;
-  const int rc = ::posix_spawnp(&pid, args[0], &actions, nullptr, args.data(), environ);
+  const bool passed = sources.size() == extra_fds.size();  // else r.error says why
+  const int rc = passed ? ::posix_spawnp(&pid, args[0], &actions, nullptr, args.data(), environ) : 0;
   posix_spawn_file_actions_destroy(&actions);
   if (null_fd >= 0) ::close(null_fd);
   for (int fd : sources) ::close(fd);
+  if (!passed) {
+    std::fclose(err);
+    return r;
+  }
   if (rc != 0) {
     std::fclose(err);
     r.error = "cannot run " + argv[0] + ": " + std::strerror(rc);

@@ -84,8 +84,9 @@ void ReportBuilder::draw_figures() {
   queued_.clear();
   report::render(figures);
   for (const auto& f : figures) {
-    files_.push_back(f.stem.lexically_relative(dir_).string() + ".png");
-    files_.push_back(f.stem.lexically_relative(dir_).string() + ".svg");
+    const std::string stem = f.stem.lexically_relative(dir_).string();
+    files_.push_back(stem + ".png");
+    files_.push_back(stem + ".svg");
   }
 }
 

@@ -44,24 +44,16 @@ struct ExactStep {
   double mean_force = 0.0;  // (1/h) ∫ F dt over the step
 };
 
-// 1 - exp(-x) and (1 - exp(-x)) / x, accurate for small x and safe for x = +inf.
-inline double one_minus_exp(double x) noexcept { return -std::expm1(-x); }
-inline double one_minus_exp_over_x(double x) noexcept {
-  if (x < 1e-8) return 1.0 - 0.5 * x;
-  if (std::isinf(x)) return 0.0;
-  return -std::expm1(-x) / x;
-}
-
 // A first-order relaxation over a step of x time constants: exp(-x), the part left at the end,
-// and (1 - exp(-x)) / x, the mean of the part gone; the same values as 1 - one_minus_exp(x) and
-// one_minus_exp_over_x(x) from one expm1 (an exact step needs both; libm's expm1 was a sixth of
-// a study's time, called twice).
+// and (1 - exp(-x)) / x, the mean of the part gone, both from one expm1 (accurate for small x,
+// safe for x = +inf). An exact step needs both; libm's expm1 was a sixth of a study's time when
+// each was computed on its own.
 struct Relaxation {
   double left;  // exp(-x) as 1 - (1 - exp(-x))
   double mean;  // (1 - exp(-x)) / x
 };
 inline Relaxation relaxation(double x) noexcept {
-  const double gone = one_minus_exp(x);
+  const double gone = -std::expm1(-x);
   return {1.0 - gone, x < 1e-8 ? 1.0 - 0.5 * x : std::isinf(x) ? 0.0 : gone / x};
 }
 

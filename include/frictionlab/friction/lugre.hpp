@@ -30,7 +30,7 @@
 
 #include "frictionlab/core/fields.hpp"
 #include "frictionlab/friction/coulomb_viscous.hpp"
-#include "frictionlab/friction/dahl.hpp"  // ExactStep, one_minus_exp helpers
+#include "frictionlab/friction/dahl.hpp"  // ExactStep, relaxation
 #include "frictionlab/friction/stribeck_shape.hpp"
 
 namespace frictionlab::friction {

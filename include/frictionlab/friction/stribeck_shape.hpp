@@ -31,7 +31,6 @@ struct frictionlab::EnumNames<frictionlab::friction::StribeckShape> {
 
 namespace frictionlab::friction {
 
-// φ(|r|) for a signed or unsigned r = v / vs.
 // Beyond p = 746, exp(−p) rounds to +0 (the smallest subnormal is about exp(−744.4); from
 // exp(−745.134) on the result rounds to 0): returned as such, the same value without libm's
 // underflow path (errno and all), which most samples of a body sliding at many vs took

@@ -110,8 +110,8 @@ const Study* find_study(const std::string& name);
 // Runs the cases of all chosen studies on one pool of `jobs` threads (study by study, the longest
 // of each first, by their plant sub-steps, so that a study does not end waiting on one long case)
 // while the calling thread builds each study's report, in study order, as soon as that study's
-// cases are done, then frees its traces. Results do not depend on `jobs`. Returns 0 when every case ran, 1 when any failed, 2
-// when any was refused as bad input. A study named twice runs once.
+// cases are done, then frees its traces. Results do not depend on `jobs`. Returns 0 when every
+// case ran, 1 when any failed, 2 when any was refused as bad input. A study named twice runs once.
 // Throws InvalidParameter for bad input, before anything runs.
 //
 // --traces: each case streams its trace to <study>/traces/<case>.csv while it runs (a temporary
