@@ -52,10 +52,13 @@ void BM_estimator(benchmark::State& state, Make make, bool jitter = false) {
   InputCycle periods = jittered_periods(kPeriod, estimate::kPeriodJitterBound);
   std::size_t i = 0;
   double f = 0.0;
-  run_component(state, [&] {
+  run_component_replayed(state, est, [&] {
     const double period = jitter ? periods.next() : kPeriod;
-    benchmark::DoNotOptimize(est.step(samples[i++ & 1023], period, f));
-    benchmark::DoNotOptimize(f);
+    const estimate::Sample& s = samples[i++ & 1023];
+    return [&s, period, &f](auto& e) {
+      benchmark::DoNotOptimize(e.step(s, period, f));
+      benchmark::DoNotOptimize(f);
+    };
   });
 }
 

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstddef>
+#include <limits>
 #include <vector>
 
 namespace frictionlab::bench {
@@ -52,6 +53,50 @@ void run_component(benchmark::State& state, F&& f) {
   state.counters["p999_ns"] = s.p999_ns;
   state.counters["max_ns"] = s.max_ns;
   state.counters["calls_timed"] = static_cast<double>(calls);
+}
+
+// The code's own cost per call, apart from the machine. On this kind of shared virtual machine
+// something interrupts a running thread about 1300 times a second for 5-30 µs (a loop of fixed
+// work of 2.3 µs median: p99.9 28 µs, and the share of slow calls grows with the call's length),
+// so the p99.9 of any call longer than about 0.7 µs is the machine's, not the code's. Here each
+// call is taken `replays` times from the same state (the component copied before the first,
+// restored before each further one, neither timed) and the fastest is kept: an interruption that
+// lands in one replay is unlikely to land in all of them, while a call that is slow by itself (a
+// new discretisation, a mode switch inside the period) is slow in every replay.
+// next(c) advances the inputs and returns a callable that does one period on c.
+template <class Component, class Next>
+CallStats time_calls_replayed(Component& c, Next&& next, std::size_t calls, int replays) {
+  using clock = std::chrono::steady_clock;
+  std::vector<double> ns(calls);
+  Component saved = c;
+  for (std::size_t i = 0; i < calls; ++i) {
+    auto call = next();
+    saved = c;
+    double best = std::numeric_limits<double>::infinity();
+    for (int r = 0; r < replays; ++r) {
+      if (r > 0) c = saved;
+      const auto t0 = clock::now();
+      call(c);
+      const auto t1 = clock::now();
+      best = std::min(best, std::chrono::duration<double, std::nano>(t1 - t0).count());
+    }
+    ns[i] = best;
+  }
+  const double overhead = clock_overhead_ns();
+  for (double& x : ns) x = std::max(0.0, x - overhead);
+  return summarise(ns);
+}
+
+// run_component for a component that can be copied: also the replayed per-call figures
+// (median_replayed_ns, p999_replayed_ns, max_replayed_ns; at most 20000 calls, 3 replays each).
+template <class Component, class Next>
+void run_component_replayed(benchmark::State& state, Component& c, Next&& next) {
+  run_component(state, [&] { next()(c); });
+  const auto calls = static_cast<std::size_t>(std::clamp<benchmark::IterationCount>(state.iterations(), 1000, 20000));
+  const CallStats s = time_calls_replayed(c, next, calls, 3);
+  state.counters["median_replayed_ns"] = s.median_ns;
+  state.counters["p999_replayed_ns"] = s.p999_ns;
+  state.counters["max_replayed_ns"] = s.max_ns;
 }
 
 // A fixed cycle of inputs, so that a call cannot be hoisted out of the loop and branches see a

@@ -522,12 +522,18 @@ build/release/apps/frictionlab/frictionlab reproduce STUDY --quiet --set loop.in
     # ---- components
     md.append("## Loop-path components (per period)\n")
     md.append("Google Benchmark's mean (CPU time per call over a long batch), then the individually timed "
-              "calls: median, 99.9th percentile and maximum, in ns. Target: median < 1000 ns.\n")
+              "calls: median, 99.9th percentile and maximum, in ns. Target: median < 1000 ns. For the "
+              "estimators, also the p99.9 of each call replayed three times from the same state, fastest kept "
+              "(bench/harness.hpp, `time_calls_replayed`): the code's own worst calls without the machine's "
+              "interruptions, which set the plain p99.9 of any call longer than about 0.7 µs here.\n")
     crow = []
     for k, v in sorted(comp.items()):
-        crow.append([f"`{k}`", fmt_ns(v["cpu_ns"]), fmt_ns(v["median_ns"]), fmt_ns(v["p999_ns"]), fmt_ns(v["max_ns"]),
-                     int(v["calls_timed"]), "met" if v["median_ns"] < COMPONENT_MEDIAN_NS else "**missed**"])
-    md.append(table(["component", "mean (CPU)", "median", "p99.9", "max", "calls timed", "< 1 µs"], crow))
+        replayed = fmt_ns(v["p999_replayed_ns"]) if "p999_replayed_ns" in v else "—"
+        crow.append([f"`{k}`", fmt_ns(v["cpu_ns"]), fmt_ns(v["median_ns"]), fmt_ns(v["p999_ns"]), replayed,
+                     fmt_ns(v["max_ns"]), int(v["calls_timed"]),
+                     "met" if v["median_ns"] < COMPONENT_MEDIAN_NS else "**missed**"])
+    md.append(table(["component", "mean (CPU)", "median", "p99.9", "p99.9 replayed", "max", "calls timed", "< 1 µs"],
+                    crow))
     expected = {"PID": "/pid", "disturbance observer": "disturbance_observer",
                 "static friction compensator": "static_compensator", "Dahl compensator": "dahl_compensator",
                 "Kalman GM order 1-3": "kalman_gm", "adaptive Dahl": "adaptive_dahl",
