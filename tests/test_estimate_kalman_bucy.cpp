@@ -230,3 +230,50 @@ TEST(ExactKalmanBucy, ModeSwitchesInsideAPeriodAreAsCloseToTheReferenceAsTheRk4R
   EXPECT_LE(err_exact, err_rk4);
   EXPECT_LT(err_exact, 1e-3 * scale);
 }
+
+// The per-period solve of bucy_propagate (kalman.hpp, solve_in_place) against Eigen's LU, for
+// every size the estimators use, on seeded random systems whose large entries sit off the
+// diagonal (so every column needs a row exchange), and on a singular one.
+namespace {
+
+template <int N>
+void expect_small_solve_matches_eigen(std::uint64_t seed) {
+  double worst = 0.0;
+  for (int trial = 0; trial < 200; ++trial) {
+    Matrix<N, N> a;
+    Matrix<N, N + 1> b;
+    for (int i = 0; i < N; ++i) {
+      for (int j = 0; j < N; ++j) {
+        seed = seed * 6364136223846793005ull + 1442695040888963407ull;
+        a(i, j) = static_cast<double>(seed >> 11) * 0x1.0p-52 - 1.0;
+      }
+      a(i, (i + 1 + trial) % N) += 2.0 * N;  // dominant entries on a shifted diagonal
+      for (int c = 0; c <= N; ++c) {
+        seed = seed * 6364136223846793005ull + 1442695040888963407ull;
+        b(i, c) = static_cast<double>(seed >> 11) * 0x1.0p-52 - 1.0;
+      }
+    }
+    const Eigen::MatrixXd reference = Eigen::MatrixXd(a).partialPivLu().solve(Eigen::MatrixXd(b));
+    Matrix<N, N + 1> x = b;
+    solve_in_place<N, N + 1>(a, x);
+    worst = std::max(worst, (Eigen::MatrixXd(x) - reference).cwiseAbs().maxCoeff() / reference.cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(worst, 1e-14) << "N = " << N;
+  Matrix<N, N> singular = Matrix<N, N>::Identity();
+  singular.col(N - 1).setZero();
+  Matrix<N, 1> y = Matrix<N, 1>::Ones();
+  solve_in_place<N, 1>(singular, y);
+  EXPECT_FALSE(y.allFinite()) << "N = " << N << ": a singular system must not give a finite solution";
+}
+
+}  // namespace
+
+TEST(ExactKalmanBucy, SmallSolveAgreesWithEigensLuAtEverySize) {
+  expect_small_solve_matches_eigen<1>(11);
+  expect_small_solve_matches_eigen<2>(12);
+  expect_small_solve_matches_eigen<3>(13);
+  expect_small_solve_matches_eigen<4>(14);
+  expect_small_solve_matches_eigen<5>(15);
+  expect_small_solve_matches_eigen<6>(16);
+  expect_small_solve_matches_eigen<7>(17);
+}

@@ -3,6 +3,8 @@
 // declares extern.
 #include "frictionlab/estimate/kalman.hpp"
 
+#include <Eigen/LU>
+
 namespace frictionlab::estimate {
 
 WorkMatrix exponential(const WorkMatrix& a) noexcept {

@@ -47,7 +47,6 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
-#include <Eigen/LU>
 
 #include "frictionlab/core/status.hpp"
 
@@ -225,6 +224,39 @@ BucyPropagator<N> make_bucy_propagator(const Matrix<N, N>& f, const Matrix<N, 1>
   return prop;
 }
 
+// B ← A⁻¹ B for a small fixed-size A: Gaussian elimination with partial pivoting (Eigen's
+// PartialPivLU's pivot rule: the first largest |a_ik| at or below the diagonal), applied to B as
+// it goes, then back substitution. Eigen's fixed-size LU and its triangular solves run through
+// its blocked dynamic-size kernels: 0.89 µs for N = 7 with N + 1 right-hand sides against 0.31 µs
+// here (docs/performance.md). A zero pivot gives a non-finite B; callers check B.
+template <int N, int M>
+void solve_in_place(Matrix<N, N> a, Matrix<N, M>& b) noexcept {
+  for (int k = 0; k < N; ++k) {
+    int pivot = k;
+    double largest = std::fabs(a(k, k));
+    for (int i = k + 1; i < N; ++i)
+      if (std::fabs(a(i, k)) > largest) {
+        largest = std::fabs(a(i, k));
+        pivot = i;
+      }
+    if (pivot != k) {
+      a.row(k).swap(a.row(pivot));
+      b.row(k).swap(b.row(pivot));
+    }
+    for (int i = k + 1; i < N; ++i) {
+      const double l = a(i, k) / a(k, k);
+      for (int j = k + 1; j < N; ++j) a(i, j) -= l * a(k, j);
+      for (int c = 0; c < M; ++c) b(i, c) -= l * b(k, c);
+    }
+  }
+  for (int i = N - 1; i >= 0; --i)
+    for (int c = 0; c < M; ++c) {
+      double s = b(i, c);
+      for (int j = i + 1; j < N; ++j) s -= a(i, j) * b(j, c);
+      b(i, c) = s / a(i, i);
+    }
+}
+
 // One exact Kalman-Bucy interval of length `length` from the rows of its propagator (header
 // comment): u held, y linear from y0 to y1. x, P in place.
 template <int N>
@@ -232,11 +264,10 @@ Status bucy_propagate(const typename BucyPropagator<N>::Rows& e, double length, 
                       Vector<N>& x, Matrix<N, N>& p) noexcept {
   constexpr int K = 2 * N + 3;
   const Matrix<N, K> r = e.template topRows<N>() + p * e.template bottomRows<N>();
-  const Eigen::PartialPivLU<Matrix<N, N>> lu(r.template leftCols<N>());
-  Matrix<N, N + 1> rhs;
-  rhs.template leftCols<N>() = r.template middleCols<N>(N);
-  rhs.col(N) = x + r.col(2 * N) * u + r.col(2 * N + 1) * y0 + (r.col(2 * N + 1) - r.col(2 * N + 2) / length) * (y1 - y0);
-  const Matrix<N, N + 1> sol = lu.solve(rhs);
+  Matrix<N, N + 1> sol;
+  sol.template leftCols<N>() = r.template middleCols<N>(N);
+  sol.col(N) = x + r.col(2 * N) * u + r.col(2 * N + 1) * y0 + (r.col(2 * N + 1) - r.col(2 * N + 2) / length) * (y1 - y0);
+  solve_in_place<N, N + 1>(r.template leftCols<N>(), sol);
   x = sol.col(N);
   p = sol.template leftCols<N>();
   symmetrise<N>(p);
