@@ -12,9 +12,14 @@
 //                                     the pool off), as the first case of a worker pays.
 // The difference between the two pairs is what mapping and faulting the trace's pages costs on
 // this machine (it varies between machines and kernels, see docs/performance.md).
+// A flat baseline records every signal of its loop per sample and draws nothing, so its case
+// does the same: BM_case of a case with a flat baseline keeps its whole trace even where its
+// study does not (seed 001's unkept cases record nothing; they would be charged less than their
+// baseline) and prepares no figures (a kept case's report work, not the loop's).
 #include <sys/resource.h>
 
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -57,6 +62,8 @@ void run_case(benchmark::State& state, const scenario::Scenario& s, const scenar
 
 void register_cases() {
   static std::vector<std::unique_ptr<scenario::Scenario>> loaded;  // alive while benchmarks run
+  std::set<std::string> with_flat;
+  for (const auto& b : flat_baselines()) with_flat.insert(b.study + "/" + b.case_id);
   for (const auto& st : study::studies()) {
     study::Options opts;  // full durations, default settings, and the reference (CVODE) cases
     opts.reference = true;
@@ -69,6 +76,10 @@ void register_cases() {
                                 s->parameters["loop"]["integrator"]["method"] == "cvode");
       scenario::RunOptions ro;
       ro.keep_trace = c.keep_trace;
+      if (with_flat.contains(st.name + "/" + c.id)) {
+        ro.keep_trace = true;
+        ro.figures = false;  // a baseline draws nothing
+      }
       benchmark::RegisterBenchmark(("BM_case/" + st.name + "/" + c.id).c_str(),
                                    [s, ro, sim_s, fixed_step](benchmark::State& state) {
                                      run_case(state, *s, ro, false);
@@ -95,7 +106,8 @@ void register_cases() {
     const study::Case c = find_case(b.study, b.case_id);
     loaded.push_back(std::make_unique<scenario::Scenario>(scenario::load(c.scenario, c.overrides)));
     scenario::RunOptions ro;
-    ro.keep_trace = c.keep_trace;
+    ro.keep_trace = true;  // as BM_case of a case with a flat baseline (above)
+    ro.figures = false;
     benchmark::RegisterBenchmark(("BM_fresh_case/" + b.study + "/" + b.case_id).c_str(),
                                  [s = loaded.back().get(), ro, rt](benchmark::State& state) {
                                    run_case(state, *s, ro, true);
