@@ -86,6 +86,9 @@ void register_cases() {
                                      state.counters["realtime_factor"] =
                                          benchmark::Counter(sim_s, benchmark::Counter::kIsIterationInvariantRate);
                                      state.counters["fixed_step"] = fixed_step ? 1.0 : 0.0;
+                                     // No simulated span: not a loop (presliding-ident synthesises
+                                     // a log and fits it), so no real-time factor to meet.
+                                     state.counters["loop"] = sim_s > 0.0 ? 1.0 : 0.0;
                                    })
           ->Unit(benchmark::kMillisecond);
     }

@@ -467,7 +467,9 @@ build/release/apps/frictionlab/frictionlab reproduce STUDY --quiet --set loop.in
     rt_all = {k: v["realtime_factor"] for k, v in cases.items()}
     # feeddrive-ident cases are sweeps of constant-velocity runs: their simulated time is the sweep's
     # (runs x (settle + average), bench/bench_cases.cpp), the fit included in the time.
-    rt_cpu = {k: v["realtime_factor"] for k, v in cases.items() if v.get("fixed_step", 1.0) > 0.5}
+    # presliding-ident's cases have no loop (a synthesised log and its fit): no real-time factor.
+    rt_cpu = {k: v["realtime_factor"] for k, v in cases.items()
+              if v.get("fixed_step", 1.0) > 0.5 and v.get("loop", 1.0) > 0.5}
     rt_wall = {k: v["realtime_factor"] * v["cpu_ns"] / v["real_ns"] for k, v in cases.items()}
     flat_ratios = {}
     for k, v in flats.items():
@@ -616,6 +618,10 @@ build/release/apps/frictionlab/frictionlab reproduce STUDY --quiet --set loop.in
               "noise seed only).\n")
     krow = []
     for k, v in sorted(cases.items()):
+        if v.get("loop", 1.0) < 0.5:
+            krow.append([f"`{k}`", f"{v['cpu_ns']*1e-6:.2f}", f"{v['real_ns']*1e-6:.2f}", "—", "—",
+                         "(no loop: a synthesised log and its fit)"])
+            continue
         fixed = k in rt_cpu
         krow.append([f"`{k}`", f"{v['cpu_ns']*1e-6:.2f}", f"{v['real_ns']*1e-6:.2f}", f"{rt_all[k]:.0f}×",
                      f"{rt_wall[k]:.0f}×", ("met" if rt_all[k] >= REALTIME_FACTOR else "**missed**") if fixed
