@@ -277,3 +277,27 @@ TEST(ExactKalmanBucy, SmallSolveAgreesWithEigensLuAtEverySize) {
   expect_small_solve_matches_eigen<6>(16);
   expect_small_solve_matches_eigen<7>(17);
 }
+
+// The gain's solve for one measurement (kalman.hpp, spd_solve with M = 1) is Eigen's LLT solve
+// bit for bit, over many decades of S and B, and refuses S <= 0 as the LLT does.
+TEST(ExactKalmanBucy, OneMeasurementGainSolveIsEigensLltBitForBit) {
+  std::uint64_t seed = 99;
+  const auto uniform = [&seed] {
+    seed = seed * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<double>(seed >> 11) * 0x1.0p-53;
+  };
+  long differing = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    Matrix<1, 7> b;
+    for (int i = 0; i < 7; ++i) b(i) = (2.0 * uniform() - 1.0) * std::pow(10.0, 35.0 * uniform() - 30.0);
+    const Matrix<1, 1> s(std::pow(10.0, 35.0 * uniform() - 30.0) * (0.5 + uniform()));
+    const Matrix<1, 7> eigen = Eigen::LLT<Matrix<1, 1>>(s).solve(b);
+    Matrix<1, 7> ours;
+    ASSERT_TRUE((spd_solve<1, 7>(s, b, ours)));
+    for (int i = 0; i < 7; ++i) differing += eigen(i) != ours(i);
+  }
+  EXPECT_EQ(differing, 0);
+  Matrix<1, 7> x;
+  EXPECT_FALSE((spd_solve<1, 7>(Matrix<1, 1>(0.0), Matrix<1, 7>::Ones(), x)));
+  EXPECT_FALSE((spd_solve<1, 7>(Matrix<1, 1>(-1e-30), Matrix<1, 7>::Ones(), x)));
+}

@@ -118,15 +118,34 @@ Status predict(const Discretisation<N, P>& d, const Vector<P>& u, Vector<N>& x, 
   return (x.allFinite() && p.allFinite()) ? Status::kOk : Status::kNumericalFailure;
 }
 
+// X ← S⁻¹ B for a symmetric positive definite S (Cholesky); false where the factorisation fails
+// (a pivot <= 0). One measurement (M = 1, every estimator here) skips Eigen's LLT, whose solve
+// goes through its blocked triangular kernels, in the same arithmetic: x = (b · (1/√s)) · (1/√s)
+// bit for bit (a NaN s passes as in Eigen and leaves x non-finite).
+template <int M, int C>
+bool spd_solve(const Matrix<M, M>& s, const Matrix<M, C>& b, Matrix<M, C>& x) noexcept {
+  if constexpr (M == 1) {
+    if (s(0, 0) <= 0.0) return false;
+    const double inverse_root = 1.0 / std::sqrt(s(0, 0));
+    x = (b * inverse_root) * inverse_root;
+    return true;
+  } else {
+    const Eigen::LLT<Matrix<M, M>> llt(s);
+    if (llt.info() != Eigen::Success) return false;
+    x = llt.solve(b);
+    return true;
+  }
+}
+
 // Measurement update in Joseph form; the gain comes from a Cholesky solve of S.
 template <int N, int M>
 Status update_joseph(const Matrix<M, N>& h, const Matrix<M, M>& r, const Vector<M>& y, Vector<N>& x,
                      Matrix<N, N>& p) noexcept {
   const Matrix<M, N> hp = h * p;
   const Matrix<M, M> s = hp * h.transpose() + r;
-  const Eigen::LLT<Matrix<M, M>> llt(s);
-  if (llt.info() != Eigen::Success) return Status::kNumericalFailure;
-  const Matrix<N, M> k = llt.solve(hp).transpose();
+  Matrix<M, N> kt;
+  if (!spd_solve<M, N>(s, hp, kt)) return Status::kNumericalFailure;
+  const Matrix<N, M> k = kt.transpose();
   x += k * (y - h * x);
   const Matrix<N, N> ikh = Matrix<N, N>::Identity() - k * h;
   p = (ikh * p * ikh.transpose() + k * r * k.transpose()).eval();
@@ -150,15 +169,18 @@ template <int N, int P, int M, class Model>
 Status kalman_bucy_step(const Model& model, const Matrix<M, N>& h, const Matrix<N, N>& qc, const Matrix<M, M>& rc,
                         const Vector<P>& u, const Vector<M>& y0, const Vector<M>& y1, double period, int substeps,
                         Vector<N>& x, Matrix<N, N>& p) noexcept {
-  const Eigen::LLT<Matrix<M, M>> llt(rc);
-  if (llt.info() != Eigen::Success || substeps < 1 || !(period > 0.0)) return Status::kInvalidInput;
+  Matrix<M, M> rc_check;
+  if (!spd_solve<M, M>(rc, Matrix<M, M>::Identity(), rc_check) || substeps < 1 || !(period > 0.0))
+    return Status::kInvalidInput;
   const double dt = period / substeps;
   struct Rates {
     Vector<N> dx;
     Matrix<N, N> dp;
   };
   const auto rates = [&](const Vector<N>& xs, const Matrix<N, N>& ps, const Vector<M>& y) noexcept {
-    const Matrix<N, M> k = llt.solve(h * ps).transpose();  // P Hᵀ Rc⁻¹ (P symmetric)
+    Matrix<M, N> kt;
+    spd_solve<M, N>(rc, h * ps, kt);  // factorises: checked above
+    const Matrix<N, M> k = kt.transpose();  // P Hᵀ Rc⁻¹ (P symmetric)
     const Matrix<N, N> fp = model.jacobian(xs, u) * ps;  // P Fᵀ = (F P)ᵀ: one product, not two
     Rates r;
     r.dx = model.rate(xs, u) + k * (y - h * xs);
