@@ -58,6 +58,15 @@ void run_case(benchmark::State& state, const scenario::Scenario& s, const scenar
   count_faults(state, faults);
   sim::set_trace_pool_limit(limit);
 }
+// A case timed beside its flat baseline does what the baseline does: records every signal
+// and draws nothing (its report's figures are not the loop's work).
+scenario::RunOptions as_its_flat_baseline() {
+  scenario::RunOptions ro;
+  ro.keep_trace = true;
+  ro.figures = false;
+  return ro;
+}
+
 }  // namespace
 
 void register_cases() {
@@ -76,10 +85,7 @@ void register_cases() {
                                 s->parameters["loop"]["integrator"]["method"] == "cvode");
       scenario::RunOptions ro;
       ro.keep_trace = c.keep_trace;
-      if (with_flat.contains(st.name + "/" + c.id)) {
-        ro.keep_trace = true;
-        ro.figures = false;  // a baseline draws nothing
-      }
+      if (with_flat.contains(st.name + "/" + c.id)) ro = as_its_flat_baseline();
       benchmark::RegisterBenchmark(("BM_case/" + st.name + "/" + c.id).c_str(),
                                    [s, ro, sim_s, fixed_step](benchmark::State& state) {
                                      run_case(state, *s, ro, false);
@@ -108,9 +114,7 @@ void register_cases() {
           ->Unit(benchmark::kMillisecond);
     const study::Case c = find_case(b.study, b.case_id);
     loaded.push_back(std::make_unique<scenario::Scenario>(scenario::load(c.scenario, c.overrides)));
-    scenario::RunOptions ro;
-    ro.keep_trace = true;  // as BM_case of a case with a flat baseline (above)
-    ro.figures = false;
+    const scenario::RunOptions ro = as_its_flat_baseline();
     benchmark::RegisterBenchmark(("BM_fresh_case/" + b.study + "/" + b.case_id).c_str(),
                                  [s = loaded.back().get(), ro, rt](benchmark::State& state) {
                                    run_case(state, *s, ro, true);

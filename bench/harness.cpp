@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <numbers>
+#include <string>
 
 namespace frictionlab::bench {
 
@@ -27,6 +28,18 @@ CallStats summarise(std::vector<double>& ns) {
   std::sort(ns.begin(), ns.end());
   const auto at = [&](double q) { return ns[std::min(ns.size() - 1, static_cast<std::size_t>(q * static_cast<double>(ns.size())))]; };
   return {at(0.5), at(0.999), ns.back()};
+}
+
+CallStats summarise_calls(std::vector<double>& raw_ns) {
+  const double overhead = clock_overhead_ns();
+  for (double& x : raw_ns) x = std::max(0.0, x - overhead);
+  return summarise(raw_ns);
+}
+
+void set_call_counters(benchmark::State& state, const CallStats& s, const char* suffix) {
+  state.counters[std::string("median") + suffix] = s.median_ns;
+  state.counters[std::string("p999") + suffix] = s.p999_ns;
+  state.counters[std::string("max") + suffix] = s.max_ns;
 }
 
 InputCycle sine_cycle(double amplitude, int cycles) {

@@ -25,6 +25,12 @@ double clock_overhead_ns();
 
 CallStats summarise(std::vector<double>& samples_ns);
 
+// summarise() of raw per-call timings, the clock's own cost (clock_overhead_ns) taken off each.
+CallStats summarise_calls(std::vector<double>& raw_ns);
+
+// The figures as the counters <prefix>median<suffix>, ...p999..., ...max... (e.g. "median_ns").
+void set_call_counters(benchmark::State& state, const CallStats& s, const char* suffix);
+
 // Times `calls` individual invocations of f() (f must keep its results observable).
 template <class F>
 CallStats time_calls(F&& f, std::size_t calls) {
@@ -36,9 +42,7 @@ CallStats time_calls(F&& f, std::size_t calls) {
     const auto t1 = clock::now();
     ns[i] = std::chrono::duration<double, std::nano>(t1 - t0).count();
   }
-  const double overhead = clock_overhead_ns();
-  for (double& x : ns) x = std::max(0.0, x - overhead);
-  return summarise(ns);
+  return summarise_calls(ns);
 }
 
 // The benchmark loop (mean) followed by the individually timed pass, reported as counters.
@@ -48,10 +52,7 @@ template <class F>
 void run_component(benchmark::State& state, F&& f) {
   for (auto _ : state) f();
   const auto calls = static_cast<std::size_t>(std::clamp<benchmark::IterationCount>(state.iterations(), 1000, 200000));
-  const CallStats s = time_calls(f, calls);
-  state.counters["median_ns"] = s.median_ns;
-  state.counters["p999_ns"] = s.p999_ns;
-  state.counters["max_ns"] = s.max_ns;
+  set_call_counters(state, time_calls(f, calls), "_ns");
   state.counters["calls_timed"] = static_cast<double>(calls);
 }
 
@@ -82,9 +83,7 @@ CallStats time_calls_replayed(Component& c, Next&& next, std::size_t calls, int 
     }
     ns[i] = best;
   }
-  const double overhead = clock_overhead_ns();
-  for (double& x : ns) x = std::max(0.0, x - overhead);
-  return summarise(ns);
+  return summarise_calls(ns);
 }
 
 // run_component for a component that can be copied: also the replayed per-call figures
@@ -93,10 +92,7 @@ template <class Component, class Next>
 void run_component_replayed(benchmark::State& state, Component& c, Next&& next) {
   run_component(state, [&] { next()(c); });
   const auto calls = static_cast<std::size_t>(std::clamp<benchmark::IterationCount>(state.iterations(), 1000, 20000));
-  const CallStats s = time_calls_replayed(c, next, calls, 3);
-  state.counters["median_replayed_ns"] = s.median_ns;
-  state.counters["p999_replayed_ns"] = s.p999_ns;
-  state.counters["max_replayed_ns"] = s.max_ns;
+  set_call_counters(state, time_calls_replayed(c, next, calls, 3), "_replayed_ns");
 }
 
 // A fixed cycle of inputs, so that a call cannot be hoisted out of the loop and branches see a

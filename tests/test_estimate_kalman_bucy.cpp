@@ -278,7 +278,7 @@ TEST(ExactKalmanBucy, SmallSolveAgreesWithEigensLuAtEverySize) {
   expect_small_solve_matches_eigen<7>(17);
 }
 
-// The gain's solve for one measurement (kalman.hpp, spd_solve with M = 1) is Eigen's LLT solve
+// The gain's solve for one measurement (kalman.hpp, SpdFactor<1>) is Eigen's LLT solve
 // bit for bit, over many decades of S and B, and refuses S <= 0 as the LLT does.
 TEST(ExactKalmanBucy, OneMeasurementGainSolveIsEigensLltBitForBit) {
   std::uint64_t seed = 99;
@@ -292,12 +292,41 @@ TEST(ExactKalmanBucy, OneMeasurementGainSolveIsEigensLltBitForBit) {
     for (int i = 0; i < 7; ++i) b(i) = (2.0 * uniform() - 1.0) * std::pow(10.0, 35.0 * uniform() - 30.0);
     const Matrix<1, 1> s(std::pow(10.0, 35.0 * uniform() - 30.0) * (0.5 + uniform()));
     const Matrix<1, 7> eigen = Eigen::LLT<Matrix<1, 1>>(s).solve(b);
-    Matrix<1, 7> ours;
-    ASSERT_TRUE((spd_solve<1, 7>(s, b, ours)));
+    const SpdFactor<1> factor(s);
+    ASSERT_TRUE(factor.ok());
+    const Matrix<1, 7> ours = factor.solve(b);
     for (int i = 0; i < 7; ++i) differing += eigen(i) != ours(i);
   }
   EXPECT_EQ(differing, 0);
-  Matrix<1, 7> x;
-  EXPECT_FALSE((spd_solve<1, 7>(Matrix<1, 1>(0.0), Matrix<1, 7>::Ones(), x)));
-  EXPECT_FALSE((spd_solve<1, 7>(Matrix<1, 1>(-1e-30), Matrix<1, 7>::Ones(), x)));
+  EXPECT_FALSE(SpdFactor<1>(Matrix<1, 1>(0.0)).ok());
+  EXPECT_FALSE(SpdFactor<1>(Matrix<1, 1>(-1e-30)).ok());
+}
+
+// The RK4 route refuses a measurement density that is not positive definite, for one
+// measurement and for several (SpdFactor's two branches), before it changes x or P.
+TEST(ExactKalmanBucy, Rk4RouteRefusesAMeasurementDensityThatIsNotPositiveDefinite) {
+  const Matrix<2, 2> a{{0.0, 1.0}, {0.0, -1.0}};
+  const Matrix<2, 1> b{0.0, 1.0};
+  const LinearRates<2, 1> rates{a, b};
+  const Matrix<2, 2> qc = 1e-3 * Matrix<2, 2>::Identity();
+  const Vector<1> u(0.1);
+  Vector<2> x{1.0, 2.0};
+  Matrix<2, 2> p = Matrix<2, 2>::Identity();
+  const Matrix<1, 2> h1{1.0, 0.0};
+  EXPECT_EQ((kalman_bucy_step<2, 1, 1>(rates, h1, qc, Matrix<1, 1>(0.0), u, Vector<1>(0.0), Vector<1>(0.0), 1e-3, 4,
+                                       x, p)),
+            Status::kInvalidInput);
+  const Matrix<2, 2> h2 = Matrix<2, 2>::Identity();
+  const Matrix<2, 2> indefinite{{1.0, 2.0}, {2.0, 1.0}};  // eigenvalues 3 and -1
+  EXPECT_EQ((kalman_bucy_step<2, 1, 2>(rates, h2, qc, indefinite, u, Vector<2>::Zero(), Vector<2>::Zero(), 1e-3, 4, x,
+                                       p)),
+            Status::kInvalidInput);
+  EXPECT_EQ(x, (Vector<2>{1.0, 2.0}));
+  EXPECT_EQ(p, (Matrix<2, 2>::Identity()));
+  // the same step with a positive definite density goes ahead
+  const Matrix<2, 2> definite{{2.0, 1.0}, {1.0, 2.0}};
+  EXPECT_EQ((kalman_bucy_step<2, 1, 2>(rates, h2, qc, definite, u, Vector<2>::Zero(), Vector<2>::Zero(), 1e-3, 4, x,
+                                       p)),
+            Status::kOk);
+  EXPECT_NE(x, (Vector<2>{1.0, 2.0}));
 }

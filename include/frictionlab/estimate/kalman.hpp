@@ -44,6 +44,7 @@
 // fixed-capacity type, WorkMatrix). A non-finite result or a covariance that is not positive
 // definite where it must be returns Status::kNumericalFailure.
 #include <cmath>
+#include <type_traits>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
@@ -118,24 +119,39 @@ Status predict(const Discretisation<N, P>& d, const Vector<P>& u, Vector<N>& x, 
   return (x.allFinite() && p.allFinite()) ? Status::kOk : Status::kNumericalFailure;
 }
 
-// X ← S⁻¹ B for a symmetric positive definite S (Cholesky); false where the factorisation fails
-// (a pivot <= 0). One measurement (M = 1, every estimator here) skips Eigen's LLT, whose solve
-// goes through its blocked triangular kernels, in the same arithmetic: x = (b · (1/√s)) · (1/√s)
-// bit for bit (a NaN s passes as in Eigen and leaves x non-finite).
-template <int M, int C>
-bool spd_solve(const Matrix<M, M>& s, const Matrix<M, C>& b, Matrix<M, C>& x) noexcept {
-  if constexpr (M == 1) {
-    if (s(0, 0) <= 0.0) return false;
-    const double inverse_root = 1.0 / std::sqrt(s(0, 0));
-    x = (b * inverse_root) * inverse_root;
-    return true;
-  } else {
-    const Eigen::LLT<Matrix<M, M>> llt(s);
-    if (llt.info() != Eigen::Success) return false;
-    x = llt.solve(b);
-    return true;
+// The Cholesky factor of a symmetric positive definite M x M matrix S, to solve S X = B;
+// ok() is false where the factorisation fails (a pivot <= 0). One measurement (M = 1, every
+// estimator here) skips Eigen's LLT, whose solve goes through its blocked triangular kernels, in
+// the same arithmetic: X = (B · (1/√s)) · (1/√s) bit for bit (a NaN s passes as in Eigen and
+// leaves X non-finite). Factorised once, solved as often as needed (the RK4 stages of
+// kalman_bucy_step share one factor of Rc).
+template <int M>
+class SpdFactor {
+ public:
+  explicit SpdFactor(const Matrix<M, M>& s) noexcept {
+    if constexpr (M == 1) {
+      ok_ = !(s(0, 0) <= 0.0);
+      inverse_root_ = 1.0 / std::sqrt(s(0, 0));
+    } else {
+      llt_.compute(s);
+      ok_ = llt_.info() == Eigen::Success;
+    }
   }
-}
+  bool ok() const noexcept { return ok_; }
+  template <int C>
+  Matrix<M, C> solve(const Matrix<M, C>& b) const noexcept {
+    if constexpr (M == 1)
+      return (b * inverse_root_) * inverse_root_;
+    else
+      return llt_.solve(b);
+  }
+
+ private:
+  struct NoLlt {};
+  [[no_unique_address]] std::conditional_t<M == 1, NoLlt, Eigen::LLT<Matrix<M, M>>> llt_;
+  double inverse_root_ = 0.0;
+  bool ok_ = false;
+};
 
 // Measurement update in Joseph form; the gain comes from a Cholesky solve of S.
 template <int N, int M>
@@ -143,9 +159,9 @@ Status update_joseph(const Matrix<M, N>& h, const Matrix<M, M>& r, const Vector<
                      Matrix<N, N>& p) noexcept {
   const Matrix<M, N> hp = h * p;
   const Matrix<M, M> s = hp * h.transpose() + r;
-  Matrix<M, N> kt;
-  if (!spd_solve<M, N>(s, hp, kt)) return Status::kNumericalFailure;
-  const Matrix<N, M> k = kt.transpose();
+  const SpdFactor<M> s_factor(s);
+  if (!s_factor.ok()) return Status::kNumericalFailure;
+  const Matrix<N, M> k = s_factor.solve(hp).transpose();
   x += k * (y - h * x);
   const Matrix<N, N> ikh = Matrix<N, N>::Identity() - k * h;
   p = (ikh * p * ikh.transpose() + k * r * k.transpose()).eval();
@@ -169,18 +185,15 @@ template <int N, int P, int M, class Model>
 Status kalman_bucy_step(const Model& model, const Matrix<M, N>& h, const Matrix<N, N>& qc, const Matrix<M, M>& rc,
                         const Vector<P>& u, const Vector<M>& y0, const Vector<M>& y1, double period, int substeps,
                         Vector<N>& x, Matrix<N, N>& p) noexcept {
-  Matrix<M, M> rc_check;
-  if (!spd_solve<M, M>(rc, Matrix<M, M>::Identity(), rc_check) || substeps < 1 || !(period > 0.0))
-    return Status::kInvalidInput;
+  const SpdFactor<M> rc_factor(rc);
+  if (!rc_factor.ok() || substeps < 1 || !(period > 0.0)) return Status::kInvalidInput;
   const double dt = period / substeps;
   struct Rates {
     Vector<N> dx;
     Matrix<N, N> dp;
   };
   const auto rates = [&](const Vector<N>& xs, const Matrix<N, N>& ps, const Vector<M>& y) noexcept {
-    Matrix<M, N> kt;
-    spd_solve<M, N>(rc, h * ps, kt);  // factorises: checked above
-    const Matrix<N, M> k = kt.transpose();  // P Hᵀ Rc⁻¹ (P symmetric)
+    const Matrix<N, M> k = rc_factor.solve(Matrix<M, N>(h * ps)).transpose();  // P Hᵀ Rc⁻¹ (P symmetric)
     const Matrix<N, N> fp = model.jacobian(xs, u) * ps;  // P Fᵀ = (F P)ᵀ: one product, not two
     Rates r;
     r.dx = model.rate(xs, u) + k * (y - h * xs);
