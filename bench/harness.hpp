@@ -28,7 +28,7 @@ CallStats summarise(std::vector<double>& samples_ns);
 // summarise() of raw per-call timings, the clock's own cost (clock_overhead_ns) taken off each.
 CallStats summarise_calls(std::vector<double>& raw_ns);
 
-// The figures as the counters <prefix>median<suffix>, ...p999..., ...max... (e.g. "median_ns").
+// The figures as the counters median<suffix>, p999<suffix> and max<suffix> (suffix "_ns": median_ns).
 void set_call_counters(benchmark::State& state, const CallStats& s, const char* suffix);
 
 // Times `calls` individual invocations of f() (f must keep its results observable).
