@@ -97,9 +97,11 @@ if(FRICTIONLAB_BUILD_APPS)
   endif()
 endif()
 
-# Targets that only orchestrate (parsing, reports, runners, the command line) compiled without
-# optimisation: the sanitizer stage sets it (CMakePresets.json), where -O1 doubled their compile
-# time and bought nothing the tests need (issue 9). The numerical layers keep the build type's flags.
+# Targets compiled without optimisation: the sanitizer stage (CMakePresets.json) lists those that
+# only orchestrate (parsing, reports, runners, the command line) and the test code, where -O1
+# doubled their instrumented compile and bought nothing the tests need (issue 9; the tests still
+# run the library's optimised copies of shared inline code: tests/CMakeLists.txt). The numerical
+# layers keep the build type's flags.
 set(FRICTIONLAB_UNOPTIMISED_TARGETS "" CACHE STRING "targets compiled with -O0 whatever the build type")
 foreach(target IN LISTS FRICTIONLAB_UNOPTIMISED_TARGETS)
   if(NOT TARGET ${target})

@@ -14,33 +14,20 @@ file(GLOB FRICTIONLAB_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}
 # The slowest test files to compile (every filter size against its references) each on its own, so that
 # the other core compiles the rest meanwhile.
 set_source_files_properties(test_estimate_kalman.cpp test_estimate_kalman_bucy.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
-# The test files that drive the command line, the scenario loader and the study runner and compute
-# little themselves, compiled apart so that a build may leave them unoptimised (the sanitizer stage:
-# FRICTIONLAB_UNOPTIMISED_TARGETS); they link into the one executable all the same.
-set(driver_sources "")
-foreach(name architecture cli hardening_io metrics parallel presliding_study property scenario seed001_study stream
-             study_runner sweep umbrella)
-  list(APPEND driver_sources ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.cpp)
-endforeach()
-list(REMOVE_ITEM FRICTIONLAB_TEST_SOURCES ${driver_sources})
-add_library(frictionlab_driver_tests OBJECT ${driver_sources})
 add_executable(frictionlab_tests ${FRICTIONLAB_TEST_SOURCES})
-target_link_libraries(frictionlab_tests PRIVATE frictionlab_driver_tests)
-foreach(target frictionlab_tests frictionlab_driver_tests)
-  target_link_libraries(${target} PRIVATE frictionlab_test_support frictionlab_warnings)
-  if(FRICTIONLAB_EIGEN_NO_MALLOC)
-    target_compile_definitions(${target} PRIVATE EIGEN_RUNTIME_NO_MALLOC)
-  endif()
-  target_compile_definitions(${target} PRIVATE FRICTIONLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  # The LinuxCNC components' period logic (linuxcnc/src), without HAL.
-  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/linuxcnc/src ${PROJECT_SOURCE_DIR}/linuxcnc/tests)
-  # The command line end to end (test_cli*, test_hardening_io, test_stream, test_sweep): exit codes, outputs,
-  # nothing written on bad input, hostile paths, the sweep verb with threads, shards, MPI and kills.
-  target_compile_definitions(${target} PRIVATE FRICTIONLAB_CLI="$<TARGET_FILE:frictionlab_cli>")
-  if(FRICTIONLAB_SWEEP_MPI AND MPIEXEC_EXECUTABLE)
-    target_compile_definitions(${target} PRIVATE FRICTIONLAB_MPIEXEC="${MPIEXEC_EXECUTABLE}")
-  endif()
-endforeach()
+target_link_libraries(frictionlab_tests PRIVATE frictionlab_test_support frictionlab_warnings)
+if(FRICTIONLAB_EIGEN_NO_MALLOC)
+  target_compile_definitions(frictionlab_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+endif()
+target_compile_definitions(frictionlab_tests PRIVATE FRICTIONLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The LinuxCNC components' period logic (linuxcnc/src), without HAL.
+target_include_directories(frictionlab_tests PRIVATE ${PROJECT_SOURCE_DIR}/linuxcnc/src ${PROJECT_SOURCE_DIR}/linuxcnc/tests)
+# The command line end to end (test_cli*, test_hardening_io, test_stream, test_sweep): exit codes, outputs,
+# nothing written on bad input, hostile paths, the sweep verb with threads, shards, MPI and kills.
+target_compile_definitions(frictionlab_tests PRIVATE FRICTIONLAB_CLI="$<TARGET_FILE:frictionlab_cli>")
+if(FRICTIONLAB_SWEEP_MPI AND MPIEXEC_EXECUTABLE)
+  target_compile_definitions(frictionlab_tests PRIVATE FRICTIONLAB_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()
 # The tests run the command line, so linking them needs it built; compiling them does not (an
 # add_dependencies would hold every test object back until the command line is linked, leaving a
 # core idle for minutes in the sanitizer build). A file-level link dependency: Ninja builds it.
@@ -56,9 +43,25 @@ find_program(FRICTIONLAB_CLANGXX NAMES clang++-14 clang++)
 option(FRICTIONLAB_TESTS_WITH_CLANG "compile the test code with clang in a GCC build" ON)
 if(FRICTIONLAB_TESTS_WITH_CLANG AND FRICTIONLAB_CLANGXX AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   set(launch ${PROJECT_SOURCE_DIR}/cmake/compile_with.sh ${FRICTIONLAB_CLANGXX} ${CMAKE_CXX_COMPILER} ${CMAKE_CXX_COMPILER_LAUNCHER})
-  set_target_properties(frictionlab_test_support frictionlab_tests frictionlab_driver_tests PROPERTIES
+  set_target_properties(frictionlab_test_support frictionlab_tests PROPERTIES
                         CXX_COMPILER_LAUNCHER "${launch}")
 endif()
+# The tests run the library's own copy of every inline function and template it emits. Such a
+# function, emitted by both the tests and the library, is one COMDAT group at link time and the
+# linker keeps the first copy it reads; the test objects come first on a link line, so the library
+# would otherwise run the tests' copies: clang's in a GCC build, and unoptimised ones in the
+# sanitizer stage, which compiles the test code at -O0 (FRICTIONLAB_UNOPTIMISED_TARGETS; that
+# halves its instrumented compile, and with the tests' copies kept the in-process study tests ran
+# 5-12 times longer). The library's archives are therefore read whole, ahead of the test objects.
+set(first "")
+foreach(lib frictionlab_studies frictionlab_study frictionlab_sweep frictionlab_scenario frictionlab_identify
+            frictionlab_sim frictionlab_report frictionlab_io frictionlab_rt)
+  get_target_property(type ${lib} TYPE)
+  if(type STREQUAL "STATIC_LIBRARY")
+    string(APPEND first ",$<TARGET_FILE:${lib}>")
+  endif()
+endforeach()
+target_link_options(frictionlab_tests PRIVATE "LINKER:--whole-archive${first},--no-whole-archive")
 gtest_discover_tests(frictionlab_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit RESOURCE_GROUPS cpu:1)
 set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_SOURCE_DIR}/long_tests.cmake)
 
