@@ -54,8 +54,9 @@ endif()
 # halves its instrumented compile, and with the tests' copies kept the in-process study tests ran
 # 5-12 times longer). The library's archives are therefore read whole, ahead of the test objects.
 set(first "")
-foreach(lib frictionlab_studies frictionlab_study frictionlab_sweep frictionlab_scenario frictionlab_identify
-            frictionlab_sim frictionlab_report frictionlab_io frictionlab_rt)
+get_property(layers DIRECTORY ${PROJECT_SOURCE_DIR} PROPERTY FRICTIONLAB_LAYERS)
+list(TRANSFORM layers PREPEND frictionlab_)
+foreach(lib frictionlab_studies ${layers})
   get_target_property(type ${lib} TYPE)
   if(type STREQUAL "STATIC_LIBRARY")
     string(APPEND first ",$<TARGET_FILE:${lib}>")
