@@ -13,7 +13,6 @@
 #   frictionlab::frictionlab           all of them
 set(FRICTIONLAB_INCLUDE_DIRS $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
     $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-set(FRICTIONLAB_LIBRARY_TARGETS "")
 # The fuzz targets (tests/fuzz) link their own instrumented copies of the parsers in place of the
 # library's, so each parser stays an object of its own in its archive (outside the unity batches).
 set_source_files_properties(core/fields.cpp scenario/scenario.cpp sweep/spec.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
