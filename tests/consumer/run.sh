@@ -31,10 +31,16 @@ done
 grep -q "^Eigen3_DIR:PATH=/" "$cache" || { echo "consumer_rt did not look for Eigen"; exit 1; }
 link=$(ninja -C "$work/consumer_rt" -t commands servo_loop | tail -1)
 echo "consumer_rt link line: $link"
-for lib in $(grep -o '[^ ]*\.\(a\|so\)[^ ]*' <<< "$link"); do
-  case "$(basename "$lib")" in
+# Each word of the link line that names a library by its ending (.a, .so, .so.N): a folder of the
+# path may itself hold ".a" (mktemp's tmp.aXXXX), so the whole word's ending decides, not a match inside it.
+for word in $link; do
+  case "$word" in
+    *.a | *.so | *.so.[0-9]*) ;;
+    *) continue ;;
+  esac
+  case "$(basename "$word")" in
     libfrictionlab_rt.a) ;;
-    *) echo "consumer_rt links $lib besides frictionlab::rt"; exit 1 ;;
+    *) echo "consumer_rt links $word besides frictionlab::rt"; exit 1 ;;
   esac
 done
 ldd "$work/consumer_rt/servo_loop" > "$work/ldd.txt"
