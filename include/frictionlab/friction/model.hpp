@@ -192,8 +192,11 @@ inline double force(const Model& m, const double* x, int rows, double v, double 
 // formula expects at the end of the step: near λ = 0 the bristle rate is unbounded and a mid-step
 // λ would leave z out of step with g(t + h), which the σ1 dz/dt term then amplifies into a
 // spurious force spike. Static models return their force at t + h.
-inline double advance_exact(const Model& m, double* x, int rows, double v, double t, double h) noexcept {
-  const double level = m.level.at(t + h);
+// advance_exact_at_level takes that level, level_end = m.level.at(t + h), from the caller: a
+// scheme that steps a contact more than once over the same [t, t + h] (the predictor and the
+// corrector of plant::exact_step) evaluates the schedule's sine once.
+inline double advance_exact_at_level(const Model& m, double* x, int rows, double v, double level, double t,
+                                     double h) noexcept {
   ExactStep e;
   switch (m.kind) {
     case Kind::kDahl: e = advance_exact(m.dahl, DahlState{x[0]}, v, level, h); break;
@@ -210,6 +213,9 @@ inline double advance_exact(const Model& m, double* x, int rows, double v, doubl
   }
   x[0] = e.state;
   return e.mean_force;
+}
+inline double advance_exact(const Model& m, double* x, int rows, double v, double t, double h) noexcept {
+  return advance_exact_at_level(m, x, rows, v, m.level.at(t + h), t, h);
 }
 
 // Commits the discrete part of the state (GMS slip directions) at velocity v; no-op otherwise.

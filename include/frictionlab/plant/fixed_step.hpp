@@ -35,17 +35,18 @@ void rk4_step(const Plant& plant, typename Plant::StateVector& x, const typename
 namespace detail {
 // One sub-step with each contact's velocity frozen at v_frozen[c]: friction states in closed
 // form, mechanics by RK4 with each friction force held at its exact mean over the sub-step
-// (returned in mean_force).
+// (returned in mean_force). level_end[c] is contact c's friction level at t + h.
 template <class Plant>
 typename Plant::StateVector frozen_velocity_step(const Plant& plant, const typename Plant::StateVector& x,
                                                  const typename Plant::InputVector& u, double t, double h,
                                                  const std::array<double, Plant::kContacts>& v_frozen,
+                                                 const std::array<double, Plant::kContacts>& level_end,
                                                  ContactForces<Plant::kContacts>& mean_force) noexcept {
   std::array<ContactStateBuffer<Plant>, static_cast<std::size_t>(Plant::kContacts)> next_state{};
   for (int c = 0; c < Plant::kContacts; ++c) {
     load_contact_state(plant, x, c, next_state[c]);
-    mean_force[c] = friction::advance_exact(plant.contact_model(c), next_state[c].data(),
-                                            contact_state_capacity<Plant>(), v_frozen[c], t, h);
+    mean_force[c] = friction::advance_exact_at_level(plant.contact_model(c), next_state[c].data(),
+                                                     contact_state_capacity<Plant>(), v_frozen[c], level_end[c], t, h);
   }
   const auto k1 = plant.mechanical_derivatives(x, u, t, mean_force);
   const auto k2 = plant.mechanical_derivatives((x + 0.5 * h * k1).eval(), u, t + 0.5 * h, mean_force);
@@ -63,13 +64,16 @@ template <bool kEstimate, class Plant>
 double exact_step_estimated(const Plant& plant, typename Plant::StateVector& x, const typename Plant::InputVector& u,
                             double t, double h,
                             const std::array<double, static_cast<std::size_t>(Plant::kContacts)>& inverse_scale) noexcept {
-  std::array<double, static_cast<std::size_t>(Plant::kContacts)> v0{}, v_mid{};
+  std::array<double, static_cast<std::size_t>(Plant::kContacts)> v0{}, v_mid{}, level_end{};
   ContactForces<Plant::kContacts> f_pred{}, f_corr{}, f_start{};
   if constexpr (kEstimate) f_start = contact_forces(plant, x, t);
-  for (int c = 0; c < Plant::kContacts; ++c) v0[c] = plant.contact_velocity(x, c);
-  const auto predicted = frozen_velocity_step(plant, x, u, t, h, v0, f_pred);
+  for (int c = 0; c < Plant::kContacts; ++c) {
+    v0[c] = plant.contact_velocity(x, c);
+    level_end[c] = plant.contact_model(c).level.at(t + h);  // one sine per contact, for both passes
+  }
+  const auto predicted = frozen_velocity_step(plant, x, u, t, h, v0, level_end, f_pred);
   for (int c = 0; c < Plant::kContacts; ++c) v_mid[c] = 0.5 * (v0[c] + plant.contact_velocity(predicted, c));
-  x = frozen_velocity_step(plant, x, u, t, h, v_mid, f_corr);
+  x = frozen_velocity_step(plant, x, u, t, h, v_mid, level_end, f_corr);
   double e = 0.0;
   if constexpr (kEstimate) {
     const auto f_end = contact_forces(plant, x, t + h);
