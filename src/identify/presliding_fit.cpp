@@ -39,8 +39,9 @@ struct LuGreModel {
   }
   State initial(const Params& q, double f0) const { return {f0 / q.sigma0}; }
   double step(const Params& q, State& s, double v, double h) const {
-    s.z = friction::advance_exact(q, s, v, 1.0, h).state;
-    return friction::force(q, s, v);
+    const double g = friction::strength(q, v);  // the step and the force share it (one exp)
+    s.z = friction::advance_exact_with_strength(q, s, v, g, h).state;
+    return friction::force_with_strength(q, s, v, g);
   }
   double scale_force() const { return std::max(base.stiction, base.coulomb); }
 };

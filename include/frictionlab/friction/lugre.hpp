@@ -71,14 +71,22 @@ inline double strength(const LuGreParams& p, double v, double level = 1.0) noexc
   return level * (p.coulomb + (p.stiction - p.coulomb) * drop);
 }
 
-inline double z_dot(const LuGreParams& p, const LuGreState& s, double v, double level = 1.0) noexcept {
-  const double g = strength(p, v, level);
+// The *_with_strength forms take g = strength(p, v, level) from the caller: one that needs the
+// bristle step and the force at the same v and λ (identify's presliding predictions) evaluates the
+// Stribeck exp once. The plain forms compute g and call them.
+inline double z_dot_with_strength(const LuGreParams& p, const LuGreState& s, double v, double g) noexcept {
   if (g <= 0.0) return 0.0;  // no strength: the bristle carries nothing and holds z (z = 0 in practice)
   return v - p.sigma0 * std::fabs(v) * s.z / std::max(g, p.strength_floor * std::max(p.stiction, p.coulomb));
 }
+inline double z_dot(const LuGreParams& p, const LuGreState& s, double v, double level = 1.0) noexcept {
+  return z_dot_with_strength(p, s, v, strength(p, v, level));
+}
 
+inline double force_with_strength(const LuGreParams& p, const LuGreState& s, double v, double g) noexcept {
+  return p.sigma0 * s.z + p.sigma1 * z_dot_with_strength(p, s, v, g) + p.sigma2 * v;
+}
 inline double force(const LuGreParams& p, const LuGreState& s, double v, double level = 1.0) noexcept {
-  return p.sigma0 * s.z + p.sigma1 * z_dot(p, s, v, level) + p.sigma2 * v;
+  return force_with_strength(p, s, v, strength(p, v, level));
 }
 
 // Steady-sliding force at constant v: sgn(v) g(v) + σ2 v.
@@ -92,11 +100,11 @@ inline double z_bound(const LuGreParams& p, double level = 1.0) noexcept {
 }
 
 // Closed-form step of dz/dt = v − a z, a = σ0|v|/g, for v and λ frozen over h. Returns z(h) and
-// the mean force (σ0 z̄ + σ1 (z(h) − z0)/h + σ2 v) over the step.
-inline ExactStep advance_exact(const LuGreParams& p, const LuGreState& s, double v, double level,
-                               double h) noexcept {
+// the mean force (σ0 z̄ + σ1 (z(h) − z0)/h + σ2 v) over the step. advance_exact computes
+// g = strength(p, v, level); advance_exact_with_strength takes it (see z_dot_with_strength).
+inline ExactStep advance_exact_with_strength(const LuGreParams& p, const LuGreState& s, double v, double g,
+                                             double h) noexcept {
   if (v == 0.0) return {s.z, p.sigma0 * s.z};
-  const double g = strength(p, v, level);
   double z_ss, x;
   if (g > 0.0) {
     z_ss = signum(v) * g / p.sigma0;
@@ -110,6 +118,11 @@ inline ExactStep advance_exact(const LuGreParams& p, const LuGreState& s, double
   const double z1 = z_ss + d0 * r.left;
   const double z_mean = z_ss + d0 * r.mean;
   return {z1, p.sigma0 * z_mean + p.sigma1 * (z1 - s.z) / h + p.sigma2 * v};
+}
+inline ExactStep advance_exact(const LuGreParams& p, const LuGreState& s, double v, double level,
+                               double h) noexcept {
+  if (v == 0.0) return {s.z, p.sigma0 * s.z};  // g not needed: skip its exp
+  return advance_exact_with_strength(p, s, v, strength(p, v, level), h);
 }
 
 }  // namespace frictionlab::friction
