@@ -191,11 +191,11 @@ inline double force(const Model& m, const double* x, int rows, double v, double 
 // mean force over the step. λ is taken at t + h, so that the new state is the one the force
 // formula expects at the end of the step: near λ = 0 the bristle rate is unbounded and a mid-step
 // λ would leave z out of step with g(t + h), which the σ1 dz/dt term then amplifies into a
-// spurious force spike. Static models return their force at t + h.
+// spurious force spike. Static models return their force at t + h (at that level).
 // advance_exact_at_level takes that level, level_end = m.level.at(t + h), from the caller: a
 // scheme that steps a contact more than once over the same [t, t + h] (the predictor and the
 // corrector of plant::exact_step) evaluates the schedule's sine once.
-inline double advance_exact_at_level(const Model& m, double* x, int rows, double v, double level, double t,
+inline double advance_exact_at_level(const Model& m, double* x, int rows, double v, double level,
                                      double h) noexcept {
   ExactStep e;
   switch (m.kind) {
@@ -209,13 +209,15 @@ inline double advance_exact_at_level(const Model& m, double* x, int rows, double
       detail::store_gms(m.gms, s, x, rows);
       return mean;
     }
-    default: return force(m, x, rows, v, t + h);
+    case Kind::kCoulombViscous: return force(m.coulomb_viscous, v, level);
+    case Kind::kStribeck: return force(m.stribeck, v, level);
+    case Kind::kNone: return 0.0;
   }
   x[0] = e.state;
   return e.mean_force;
 }
 inline double advance_exact(const Model& m, double* x, int rows, double v, double t, double h) noexcept {
-  return advance_exact_at_level(m, x, rows, v, m.level.at(t + h), t, h);
+  return advance_exact_at_level(m, x, rows, v, m.level.at(t + h), h);
 }
 
 // Commits the discrete part of the state (GMS slip directions) at velocity v; no-op otherwise.

@@ -46,7 +46,7 @@ typename Plant::StateVector frozen_velocity_step(const Plant& plant, const typen
   for (int c = 0; c < Plant::kContacts; ++c) {
     load_contact_state(plant, x, c, next_state[c]);
     mean_force[c] = friction::advance_exact_at_level(plant.contact_model(c), next_state[c].data(),
-                                                     contact_state_capacity<Plant>(), v_frozen[c], level_end[c], t, h);
+                                                     contact_state_capacity<Plant>(), v_frozen[c], level_end[c], h);
   }
   const auto k1 = plant.mechanical_derivatives(x, u, t, mean_force);
   const auto k2 = plant.mechanical_derivatives((x + 0.5 * h * k1).eval(), u, t + 0.5 * h, mean_force);
