@@ -33,7 +33,9 @@ link=$(ninja -C "$work/consumer_rt" -t commands servo_loop | tail -1)
 echo "consumer_rt link line: $link"
 # Each word of the link line that names a library by its ending (.a, .so, .so.N): a folder of the
 # path may itself hold ".a" (mktemp's tmp.aXXXX), so the whole word's ending decides, not a match inside it.
-for word in $link; do
+# read -a splits on blanks without expanding a word as a glob pattern (an unquoted $link would).
+read -r -a words <<< "$link"
+for word in "${words[@]}"; do
   case "$word" in
     *.a | *.so | *.so.[0-9]*) ;;
     *) continue ;;
