@@ -64,6 +64,11 @@ std::vector<Setting> settings(bool quick, const std::vector<int>& case_substeps)
     for (int n : substeps)
       s.push_back({fmt::format("{} ×{}", m, n),
                    {fmt::format("loop.integrator.method={}", m), fmt::format("loop.integrator.substeps={}", n)}});
+  // exact_extrapolated ×n takes n and 2n sub-steps (3n in all).
+  for (int n : substeps)
+    if (n <= 20)
+      s.push_back({fmt::format("exact_extrapolated ×{}", n),
+                   {"loop.integrator.method=exact_extrapolated", fmt::format("loop.integrator.substeps={}", n)}});
   // exact_adaptive over its tolerance (max_substeps at its default).
   const std::vector<double> tols = quick ? std::vector<double>{1e-2} : std::vector<double>{1e-1, 3e-2, 1e-2, 3e-3, 1e-3, 3e-4, 1e-4};
   for (double tol : tols)

@@ -19,16 +19,12 @@
 #include "frictionlab/plant/inertia.hpp"
 #include "frictionlab/scenario/scenario.hpp"
 #include "frictionlab/sim/integrator.hpp"
+#include "support/accuracy_cases.hpp"
 #include "support/compare.hpp"
 
 using namespace frictionlab;
 
 namespace {
-
-bool sanitized() {
-  const char* s = std::getenv("FRICTIONLAB_SANITIZED");
-  return s && std::string(s) == "1";
-}
 
 plant::Inertia lugre_mass() {
   plant::InertiaParams p;
@@ -119,85 +115,29 @@ TEST(ExactAdaptive, RefusesBadSettingsNamingTheKey) {
   }
 }
 
-namespace {
-
-struct AccuracyCase {
-  const char* name;
-  const char* scenario;
-  std::vector<std::string> overrides;  // study-like settings, ideal sensor, shortened
-  std::vector<std::string> compared;   // signals whose max |difference| is the error
-  const char* metric;                  // the headline metric
-  bool converges = true;               // false: the error is checked only against the accuracy rule
-};
-
-std::vector<AccuracyCase> accuracy_cases() {
-  const bool s = sanitized();
-  return {
-      {"rigid body, LuGre (core-lugre-ff/pid)", "mass_lugre_pid",
-       {"loop.sensor.resolution=0", s ? "loop.duration=1" : "loop.duration=2"}, {"theta"}, "rms_error_m"},
-      {"rigid body, Dahl", "mass_lugre_pid",
-       {"loop.sensor.resolution=0", "plant.friction.model=dahl", "plant.friction.dahl.coulomb=1.0",
-        "plant.friction.dahl.tau=0.005", s ? "loop.duration=1" : "loop.duration=2"},
-       {"theta"}, "rms_error_m",
-       // The Walrath-Dahl rate jumps with sgn v; where this mass dwells near v = 0 the error
-       // against the reference stays at 1.3-1.9e-6 m from tol 3e-3 to 3e-5 (measured), and the
-       // reference itself is not converged there: over 1 s, exact ×50 is 2.1e-4 off it in
-       // rms_error_m and exact ×10 6.6e-5. So no convergence is asserted, and the accuracy
-       // rule is 1e-4 or today's exact ×10 / ×50 spread against the reference, the larger.
-       false},
-      {"rigid body, LuGre (ekbf-rig)", "ekbf_rig",
-       {"loop.sensor.resolution=0", s ? "loop.duration=2" : "loop.duration=4"}, {"theta"}, "rms_error_rad"},
-      // The gear train's error is set mostly by the friction level λ(t), taken at the end of each
-      // sub-step (friction::advance_exact): first order in the sub-step and not in the estimate,
-      // so it falls only slightly with the tolerance (6.20e-8 to 6.07e-8 rad, measured).
-      {"gear train (ekbf-sim/A4.36mrad_pid)", "ekbf_sim", {s ? "loop.duration=0.2" : "loop.duration=1"}, {"theta"},
-       "rms_error_rad"},
-      {"feed drive (feeddrive/smc)", "feeddrive_circle",
-       {"loop.sensor.resolution=0", s ? "loop.duration=1" : "loop.duration=4"}, {"q_x", "q_y"},
-       "true_contour_error_mean_um"},
-  };
-}
-
-scenario::Outcome run(const AccuracyCase& c, std::vector<std::string> integrator) {
-  std::vector<std::string> o = c.overrides;
-  o.insert(o.end(), integrator.begin(), integrator.end());
-  auto out = scenario::load(c.scenario, o).run(scenario::RunOptions{});
-  EXPECT_TRUE(out.run.ok) << c.name << ": " << out.run.message;
-  return out;
-}
-
-std::string number(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.17g", v);
-  return b;
-}
-
-double error(const AccuracyCase& c, const scenario::Outcome& a, const scenario::Outcome& ref) {
-  double e = 0.0;
-  for (const auto& s : c.compared)
-    e = std::max(e, test_support::max_difference(a.trace.column(s), ref.trace.column(s)));
-  return e;
-}
-
-}  // namespace
+using test_support::AccuracyCase;
+using test_support::accuracy_cases;
+using test_support::run_case;
 
 TEST(ExactAdaptive, ConvergesToCvodeOnEveryPlant) {
   const double default_tol = sim::IntegratorParams{}.tolerance;
   for (const auto& c : accuracy_cases()) {
-    const auto ref = run(c, {"loop.integrator.method=cvode", "loop.integrator.rtol=1e-10", "loop.integrator.atol=1e-12"});
+    const auto ref =
+        run_case(c, {"loop.integrator.method=cvode", "loop.integrator.rtol=1e-10", "loop.integrator.atol=1e-12"});
     const double ref_metric = test_support::metric(ref, c.metric);
     std::vector<double> errors;
     std::printf("%s:", c.name);
     for (double tol : {10.0 * default_tol, default_tol, default_tol / 10.0}) {
-      const auto o = run(c, {"loop.integrator.method=exact_adaptive", "loop.integrator.tolerance=" + number(tol)});
-      errors.push_back(error(c, o, ref));
+      const auto o = run_case(c, {"loop.integrator.method=exact_adaptive",
+                                  "loop.integrator.tolerance=" + test_support::exact_number(tol)});
+      errors.push_back(test_support::case_error(c, o, ref));
       const double rel = std::fabs(test_support::metric(o, c.metric) - ref_metric) / std::fabs(ref_metric);
       std::printf(" tol %.0e: error %.3e, %s rel. %.2e;", tol, errors.back(), c.metric, rel);
       if (tol == default_tol) {
         double bound = 1e-4;
         if (!c.converges)
           for (const char* n : {"10", "50"}) {
-            const auto e = run(c, {"loop.integrator.method=exact", std::string("loop.integrator.substeps=") + n});
+            const auto e = run_case(c, {"loop.integrator.method=exact", std::string("loop.integrator.substeps=") + n});
             const double r = std::fabs(test_support::metric(e, c.metric) - ref_metric) / std::fabs(ref_metric);
             std::printf(" (exact ×%s: %s rel. %.2e)", n, c.metric, r);
             bound = std::max(bound, r);

@@ -12,6 +12,8 @@
 //              mean of the start and a predicted end velocity (predictor-corrector, order 2).
 //  exact_adaptive_advance  exact_step over one sample with the sub-steps chosen by error
 //              control from the predictor-corrector difference (below).
+//  exact_extrapolated_advance  exact_step over one sample at n and at 2n sub-steps, combined
+//              by Richardson extrapolation (order 3 on smooth motion, 3n sub-steps; below).
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -173,5 +175,37 @@ void exact_adaptive_advance(const Plant& plant, typename Plant::StateVector& x, 
     ++s.substeps;
   }
   s.h = h_min;
+}
+
+// ---- exact_extrapolated: Richardson extrapolation of exact_step over one sample.
+//
+// The sample [t, t + T] is integrated twice from the same state, with n sub-steps of T / n (x_n)
+// and with 2n of T / (2n) (x_2n). exact_step is second order, its error over the sample
+// c h² + O(h³), so
+//   x = x_2n + (x_2n − x_n) / 3
+// cancels the h² term: third order on smooth motion, at the cost of 3n sub-steps. The
+// combination is taken row by row over the whole state (mechanics and friction states) except
+// the GMS slip directions, which are modes (−1, 0, +1), not smooth states: those are x_2n's.
+// Nothing bounds the combination to the friction states' invariant sets (e.g. the LuGre bristle
+// bound |z| <= max g / σ0) beyond the error of the two passes; it is not clamped, so the scheme
+// stays smooth in its inputs. Deterministic, noexcept, allocation-free.
+template <class Plant>
+void exact_extrapolated_advance(const Plant& plant, typename Plant::StateVector& x,
+                                const typename Plant::InputVector& u, double t, double period, int substeps) noexcept {
+  const int n = substeps > 0 ? substeps : 1;
+  typename Plant::StateVector coarse = x;
+  const double h = period / n;
+  for (int i = 0; i < n; ++i) exact_step(plant, coarse, u, t + i * h, h);
+  const double h_fine = period / (2 * n);
+  for (int i = 0; i < 2 * n; ++i) exact_step(plant, x, u, t + i * h_fine, h_fine);
+  typename Plant::StateVector fine = x;
+  x += (x - coarse) / 3.0;
+  for (int c = 0; c < Plant::kContacts; ++c) {
+    const friction::Model& m = plant.contact_model(c);
+    if (m.kind != friction::Kind::kGms) continue;
+    const int first = plant.contact_state_index(c) + m.gms.blocks;
+    const int last = std::min(first + m.gms.blocks, plant.contact_state_index(c) + contact_state_capacity<Plant>());
+    for (int i = first; i < last; ++i) x(i) = fine(i);
+  }
 }
 }  // namespace frictionlab::plant

@@ -22,6 +22,15 @@
 //          the proposed step carries over to the next sample (at most one sub-step per sample),
 //          and no sub-step is shorter than period / `max_substeps`. Deterministic (the same
 //          inputs give the same sub-steps), noexcept, no allocation; `substeps` is not used.
+//  exact_extrapolated
+//          the sample integrated by `exact` twice, with `substeps` n and with 2n sub-steps, and
+//          the two combined by Richardson extrapolation, x = x_2n + (x_2n − x_n) / 3 (plant/
+//          fixed_step.hpp, exact_extrapolated_advance): the h² term of exact's error cancels,
+//          third order on smooth motion, 3n sub-steps per sample. GMS slip directions (modes)
+//          are taken from the 2n pass. It needs exact's error to be smooth in the sub-step: on
+//          LuGre contacts (every study plant) ×2 is closer to the reference than exact ×10
+//          (tests/test_exact_extrapolated.cpp); a Walrath-Dahl contact, whose rate jumps with
+//          sgn v, gains nothing from it (use exact there).
 //  cvode   SUNDIALS CVODE, variable-order BDF with Newton iterations and a dense difference-
 //          quotient Jacobian, restarted at every sample (the input is discontinuous there), with
 //          relative and absolute tolerances `rtol`, `atol`: the reference solver.
@@ -39,22 +48,25 @@
 
 namespace frictionlab::sim {
 
-enum class Method { kRk4, kExact, kExactAdaptive, kCvode };
+enum class Method { kRk4, kExact, kExactAdaptive, kExactExtrapolated, kCvode };
 
 }  // namespace frictionlab::sim
 
 template <>
 struct frictionlab::EnumNames<frictionlab::sim::Method> {
   using M = frictionlab::sim::Method;
-  static constexpr std::array<std::pair<M, std::string_view>, 4> values{
-      {{M::kRk4, "rk4"}, {M::kExact, "exact"}, {M::kExactAdaptive, "exact_adaptive"}, {M::kCvode, "cvode"}}};
+  static constexpr std::array<std::pair<M, std::string_view>, 5> values{{{M::kRk4, "rk4"},
+                                                                        {M::kExact, "exact"},
+                                                                        {M::kExactAdaptive, "exact_adaptive"},
+                                                                        {M::kExactExtrapolated, "exact_extrapolated"},
+                                                                        {M::kCvode, "cvode"}}};
 };
 
 namespace frictionlab::sim {
 
 struct IntegratorParams {
   Method method = Method::kExact;
-  int substeps = 10;     // fixed-step schemes: sub-steps per sample
+  int substeps = 10;     // fixed-step schemes: sub-steps per sample (exact_extrapolated: n of its n + 2n)
   double rtol = 1e-10;   // cvode
   double atol = 1e-12;   // cvode
   int max_steps = 500000;  // cvode: internal steps per sample before giving up
@@ -63,13 +75,19 @@ struct IntegratorParams {
 
   // Most plant sub-steps a sample may take (cvode: 1, counted per sample); LoopParams' cost bound.
   int substeps_bound() const noexcept {
-    return method == Method::kCvode ? 1 : method == Method::kExactAdaptive ? max_substeps : substeps;
+    switch (method) {
+      case Method::kCvode: return 1;
+      case Method::kExactAdaptive: return max_substeps;
+      case Method::kExactExtrapolated: return 3 * substeps;
+      default: return substeps;
+    }
   }
 
   template <class Self, class V>
   static void fields(Self& s, V& v) {
-    v("method", s.method, "rk4 | exact | exact_adaptive | cvode");
-    v("substeps", s.substeps, Range::closed(1, 1e6), "-", "sub-steps per sample (rk4, exact)");
+    v("method", s.method, "rk4 | exact | exact_adaptive | exact_extrapolated | cvode");
+    v("substeps", s.substeps, Range::closed(1, 1e6), "-",
+      "sub-steps per sample (rk4, exact; exact_extrapolated: n, it takes n and 2n)");
     v("rtol", s.rtol, Range::closed(1e-14, 1e-2), "-", "CVODE relative tolerance");
     v("atol", s.atol, Range::closed(1e-16, 1.0), "-", "CVODE absolute tolerance");
     v("max_steps", s.max_steps, Range::closed(1, 1e9), "-", "CVODE internal steps per sample");
@@ -145,6 +163,9 @@ class PlantIntegrator {
       case Method::kExactAdaptive:
         plant::exact_adaptive_advance(plant_, x, u, t, period, p_.tolerance, p_.max_substeps, inverse_scale_,
                                       adaptive_);
+        return Status::kOk;
+      case Method::kExactExtrapolated:
+        plant::exact_extrapolated_advance(plant_, x, u, t, period, p_.substeps);
         return Status::kOk;
       case Method::kCvode: {
         input_ = u;
