@@ -572,8 +572,9 @@ build/release/apps/frictionlab/frictionlab reproduce STUDY --quiet --set loop.in
               "quantisation in the loop, a rounding-level difference can flip a count and the loop carries a whole "
               "quantum forward, so the table would measure the sensor, not the integrator. The floor near 4e-11 m is "
               "the reference's own error. `exact_adaptive tol X` rows: the error-controlled exact scheme "
-              "(sim/integrator.hpp) at tolerance X, beside `exact` and `rk4` at fixed sub-step counts: read "
-              "the cost of each at equal error.\n")
+              "(sim/integrator.hpp) at tolerance X; `exact_extrapolated ×n` rows: exact at n and 2n sub-steps "
+              "combined by Richardson extrapolation (3n sub-steps); beside `exact` and `rk4` at fixed sub-step "
+              "counts: read the cost of each at equal error.\n")
     for case, rs in wp_by_case.items():
         md.append(f"\n**{case}**\n")
         trow, last = [], None

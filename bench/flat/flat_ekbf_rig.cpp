@@ -28,7 +28,6 @@ struct Case {
   double kp, ki, kd, jff;
   double T, duration, resolution, bound, input_limit;
   int substeps;
-  bool extrapolated = false;  // exact_extrapolated: n and 2n sub-steps, Richardson-combined
 };
 
 struct Trace {
@@ -46,28 +45,26 @@ Case from_parameters(const nlohmann::json& p) {
   const auto& ctl = p["control"];
   const auto& pid = ctl["pid"];
   if (pl["friction"]["model"] != "lugre" || lv["amplitude"].get<double>() != 0.0 ||
-      lv["offset"].get<double>() != 1.0 ||
-      (loop["integrator"]["method"] != "exact" && loop["integrator"]["method"] != "exact_extrapolated") ||
+      lv["offset"].get<double>() != 1.0 || loop["integrator"]["method"] != "exact" ||
       loop["sensor"]["noise_std"].get<double>() != 0.0 || loop["sensor"]["rounding"] != "nearest" ||
       loop["io_delay_samples"].get<int>() != 0 || loop["record_period"].get<double>() != 0.0 ||
       p["compensator"]["type"] != "none" || pid["derivative_filter_time"].get<double>() != 0.0 ||
       ctl["velocity_filter_time"].get<double>() != 0.0 || num(pid["integral_limit"]) != INFINITY ||
       num(pid["output_limit"]) != INFINITY || p["metrics"]["t_start"].get<double>() != 0.0)
     throw std::invalid_argument("flat ekbf-rig baseline: only the uncompensated LuGre case at constant level with the "
-                                "exact or exact_extrapolated integrator, no noise, nearest rounding, no filters or "
-                                "limits, every sample recorded");
+                                "exact integrator, no noise, nearest rounding, no filters or limits, every sample "
+                                "recorded");
   return {pl["inertia"], pl["damping"], pl["initial_angle"], pl["initial_velocity"],
           lg["coulomb"], lg["stiction"], lg["stribeck_velocity"], lg["sigma0"], lg["sigma1"], lg["sigma2"],
           lg["strength_floor"],
           ctl["reference"]["amplitude"], ctl["reference"]["frequency_Hz"], ctl["reference"]["offset"],
           pid["kp"], pid["ki"], pid["kd"], pid["feedforward_inertia"],
           loop["control_period"], loop["duration"], loop["sensor"]["resolution"], loop["state_bound"],
-          num(loop["input_limit"]), loop["integrator"]["substeps"],
-          loop["integrator"]["method"] == "exact_extrapolated"};
+          num(loop["input_limit"]), loop["integrator"]["substeps"]};
 }
 
 void run_flat(const Case& c, Trace& tr) {
-  const double T = c.T, inv_j = 1.0 / c.J, w = 2.0 * std::numbers::pi * c.f;
+  const double T = c.T, h = T / c.substeps, inv_j = 1.0 / c.J, w = 2.0 * std::numbers::pi * c.f;
   const long samples = std::lround(c.duration / T);
   for (auto* v : {&tr.t, &tr.theta, &tr.omega, &tr.z, &tr.u, &tr.y, &tr.force, &tr.r, &tr.e, &tr.u_pid, &tr.f_est,
                   &tr.v_est}) {
@@ -117,55 +114,34 @@ void run_flat(const Case& c, Trace& tr) {
     tr.v_est.push_back(vel);
     if (k == samples) break;
     // plant: exact bristle step with predictor-corrector frozen velocity, RK4 mechanics
-    // c.extrapolated: the sample twice from its start, n sub-steps of T / n and 2n of T / (2n),
-    // then x_2n + (x_2n − x_n) / 3 (the library's exact_extrapolated_advance)
-    const double start_th = th, start_om = om, start_z = z;
-    double coarse_th = 0.0, coarse_om = 0.0, coarse_z = 0.0;
-    for (int richardson = c.extrapolated ? 0 : 1; richardson < 2; ++richardson) {
-      const int n = c.extrapolated && richardson == 1 ? 2 * c.substeps : c.substeps;
-      const double h = T / n;
-      th = start_th;
-      om = start_om;
-      z = start_z;
-      for (int i = 0; i < n; ++i) {
-        double th_new = th, om_new = om, z_new = z, v = om;
-        for (int pass = 0; pass < 2; ++pass) {
-          double z1 = z, F = c.s0 * z;
-          if (v != 0.0) {
-            const double q = v / c.vs, g = 1.0 * (c.Tc + (c.Ts - c.Tc) * std::exp(-q * q));
-            double z_ss = 0.0, x = INFINITY;
-            if (g > 0.0) {
-              z_ss = (v > 0 ? 1.0 : -1.0) * g / c.s0;
-              x = c.s0 * std::fabs(v) * h / g;
-            }
-            const double d0 = z - z_ss, ome = -std::expm1(-x);
-            const double omex = x < 1e-8 ? 1.0 - 0.5 * x : (std::isinf(x) ? 0.0 : ome / x);
-            z1 = z_ss + d0 * (1.0 - ome);
-            F = c.s0 * (z_ss + d0 * omex) + c.s1 * (z1 - z) / h + c.s2 * v;
+    for (int i = 0; i < c.substeps; ++i) {
+      double th_new = th, om_new = om, z_new = z, v = om;
+      for (int pass = 0; pass < 2; ++pass) {
+        double z1 = z, F = c.s0 * z;
+        if (v != 0.0) {
+          const double q = v / c.vs, g = 1.0 * (c.Tc + (c.Ts - c.Tc) * std::exp(-q * q));
+          double z_ss = 0.0, x = INFINITY;
+          if (g > 0.0) {
+            z_ss = (v > 0 ? 1.0 : -1.0) * g / c.s0;
+            x = c.s0 * std::fabs(v) * h / g;
           }
-          const double a1 = (u - c.B * om - F) * inv_j;
-          const double w2 = om + 0.5 * h * a1, a2 = (u - c.B * w2 - F) * inv_j;
-          const double w3 = om + 0.5 * h * a2, a3 = (u - c.B * w3 - F) * inv_j;
-          const double w4 = om + h * a3, a4 = (u - c.B * w4 - F) * inv_j;
-          th_new = th + (h / 6.0) * (om + 2.0 * w2 + 2.0 * w3 + w4);
-          om_new = om + (h / 6.0) * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
-          z_new = z1;
-          v = 0.5 * (om + om_new);  // corrector velocity
+          const double d0 = z - z_ss, ome = -std::expm1(-x);
+          const double omex = x < 1e-8 ? 1.0 - 0.5 * x : (std::isinf(x) ? 0.0 : ome / x);
+          z1 = z_ss + d0 * (1.0 - ome);
+          F = c.s0 * (z_ss + d0 * omex) + c.s1 * (z1 - z) / h + c.s2 * v;
         }
-        th = th_new;
-        om = om_new;
-        z = z_new;
+        const double a1 = (u - c.B * om - F) * inv_j;
+        const double w2 = om + 0.5 * h * a1, a2 = (u - c.B * w2 - F) * inv_j;
+        const double w3 = om + 0.5 * h * a2, a3 = (u - c.B * w3 - F) * inv_j;
+        const double w4 = om + h * a3, a4 = (u - c.B * w4 - F) * inv_j;
+        th_new = th + (h / 6.0) * (om + 2.0 * w2 + 2.0 * w3 + w4);
+        om_new = om + (h / 6.0) * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
+        z_new = z1;
+        v = 0.5 * (om + om_new);  // corrector velocity
       }
-      if (richardson == 0) {
-        coarse_th = th;
-        coarse_om = om;
-        coarse_z = z;
-      }
-    }
-    if (c.extrapolated) {
-      th += (th - coarse_th) / 3.0;
-      om += (om - coarse_om) / 3.0;
-      z += (z - coarse_z) / 3.0;
+      th = th_new;
+      om = om_new;
+      z = z_new;
     }
     if (!std::isfinite(th) || !std::isfinite(om) || !std::isfinite(z) || std::fabs(th) > c.bound ||
         std::fabs(om) > c.bound || std::fabs(z) > c.bound)

@@ -36,7 +36,6 @@ struct Case {
   double lam[2], beta[2], eta[2], kk[2], emax[2], Q[2], gain, delta, M[2], C[2];  // [t, n] / [x, y]
   double T, duration, resolution, bound, input_limit, metrics_from;
   int substeps;
-  bool extrapolated = false;  // exact_extrapolated: n and 2n sub-steps, Richardson-combined
 };
 
 // Every column frictionlab records (same order), then the metrics.
@@ -58,8 +57,7 @@ Case from_parameters(const nlohmann::json& p) {
   const auto& loop = p["loop"];
   bool supported = ref["kind"] == "arc" && p["start_on_path"].get<bool>() && !ctl["friction_compensation"].get<bool>() &&
                    !ctl["disturbance_observer"].get<bool>() && !smc["adaptive"].get<bool>() &&
-                   (loop["integrator"]["method"] == "exact" || loop["integrator"]["method"] == "exact_extrapolated") &&
-                   loop["sensor"]["noise_std"].get<double>() == 0.0 &&
+                   loop["integrator"]["method"] == "exact" && loop["sensor"]["noise_std"].get<double>() == 0.0 &&
                    loop["sensor"]["rounding"] == "nearest" && loop["io_delay_samples"].get<int>() == 0 &&
                    loop["record_period"].get<double>() == 0.0 && p["motor_x"]["resistance"].get<double>() == 0.0 &&
                    p["motor_y"]["resistance"].get<double>() == 0.0;
@@ -86,9 +84,8 @@ Case from_parameters(const nlohmann::json& p) {
   supported = supported && c.R * std::fabs(c.w) > 2.0 * c.min_speed;
   if (!supported)
     throw std::invalid_argument("flat feeddrive baseline: only SMC (no compensator, observer or adaptation) on an arc "
-                                "started on the path, LuGre at level 1 on both axes, the exact or exact_extrapolated "
-                                "integrator, a noiseless nearest-rounding encoder, no delay, every sample recorded, "
-                                "no electrical energy");
+                                "started on the path, LuGre at level 1 on both axes, the exact integrator, a noiseless "
+                                "nearest-rounding encoder, no delay, every sample recorded, no electrical energy");
   const char* tn[2] = {"_t", "_n"};
   for (int i = 0; i < 2; ++i) {
     const std::string s = tn[i];
@@ -109,13 +106,12 @@ Case from_parameters(const nlohmann::json& p) {
   c.bound = loop["state_bound"];
   c.input_limit = num(loop["input_limit"]);
   c.substeps = loop["integrator"]["substeps"];
-  c.extrapolated = loop["integrator"]["method"] == "exact_extrapolated";
   c.metrics_from = p["metrics_from"];
   return c;
 }
 
 void run_flat(const Case& c, Trace& tr) {
-  const double T = c.T, sg = c.sigma;
+  const double T = c.T, h = T / c.substeps, sg = c.sigma;
   const long samples = std::lround(c.duration / T);
   std::vector<double>* cols[] = {&tr.t,    &tr.q_x,  &tr.v_x,  &tr.z_x,  &tr.q_y,  &tr.v_y,  &tr.z_y,    &tr.f_x,
                                  &tr.f_y,  &tr.y_x,  &tr.y_y,  &tr.F_x,  &tr.F_y,  &tr.r_x,  &tr.r_y,    &tr.e_tm,
@@ -289,57 +285,36 @@ void run_flat(const Case& c, Trace& tr) {
     for (int i = 0; i < 2; ++i) {
       const Axis& a = c.ax[i];
       const double inv_m = 1.0 / a.m;
-      // c.extrapolated: the sample twice from its start, n sub-steps of T / n and 2n of T / (2n),
-      // then x_2n + (x_2n − x_n) / 3 (the library's exact_extrapolated_advance)
-      const double start_q = q[i], start_v = v[i], start_z = z[i];
-      double coarse_q = 0.0, coarse_v = 0.0, coarse_z = 0.0;
-      for (int richardson = c.extrapolated ? 0 : 1; richardson < 2; ++richardson) {
-        const int n = c.extrapolated && richardson == 1 ? 2 * c.substeps : c.substeps;
-        const double h = T / n;
-        q[i] = start_q;
-        v[i] = start_v;
-        z[i] = start_z;
-        for (int j = 0; j < n; ++j) {
-          const double tj = t + j * h;
-          const double d0 = disturbance(a, tj), dh = disturbance(a, tj + 0.5 * h), d1 = disturbance(a, tj + h);
-          double q_new = q[i], v_new = v[i], z_new = z[i], vf = v[i];
-          for (int pass = 0; pass < 2; ++pass) {
-            double z1 = z[i], Fm = a.s0 * z[i];
-            if (vf != 0.0) {
-              const double gs = strength(a, vf);
-              double z_ss = 0.0, x = INFINITY;
-              if (gs > 0.0) {
-                z_ss = (vf > 0 ? 1.0 : -1.0) * gs / a.s0;
-                x = a.s0 * std::fabs(vf) * h / gs;
-              }
-              const double dz = z[i] - z_ss, ome = -std::expm1(-x);
-              const double omex = x < 1e-8 ? 1.0 - 0.5 * x : (std::isinf(x) ? 0.0 : ome / x);
-              z1 = z_ss + dz * (1.0 - ome);
-              Fm = a.s0 * (z_ss + dz * omex) + a.s1 * (z1 - z[i]) / h + a.s2 * vf;
+      for (int j = 0; j < c.substeps; ++j) {
+        const double tj = t + j * h;
+        const double d0 = disturbance(a, tj), dh = disturbance(a, tj + 0.5 * h), d1 = disturbance(a, tj + h);
+        double q_new = q[i], v_new = v[i], z_new = z[i], vf = v[i];
+        for (int pass = 0; pass < 2; ++pass) {
+          double z1 = z[i], Fm = a.s0 * z[i];
+          if (vf != 0.0) {
+            const double gs = strength(a, vf);
+            double z_ss = 0.0, x = INFINITY;
+            if (gs > 0.0) {
+              z_ss = (vf > 0 ? 1.0 : -1.0) * gs / a.s0;
+              x = a.s0 * std::fabs(vf) * h / gs;
             }
-            const double a1 = (u[i] - a.b * v[i] - Fm - d0) * inv_m;
-            const double w2 = v[i] + 0.5 * h * a1, a2 = (u[i] - a.b * w2 - Fm - dh) * inv_m;
-            const double w3 = v[i] + 0.5 * h * a2, a3 = (u[i] - a.b * w3 - Fm - dh) * inv_m;
-            const double w4 = v[i] + h * a3, a4 = (u[i] - a.b * w4 - Fm - d1) * inv_m;
-            q_new = q[i] + (h / 6.0) * (v[i] + 2.0 * w2 + 2.0 * w3 + w4);
-            v_new = v[i] + (h / 6.0) * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
-            z_new = z1;
-            vf = 0.5 * (v[i] + v_new);  // corrector velocity
+            const double dz = z[i] - z_ss, ome = -std::expm1(-x);
+            const double omex = x < 1e-8 ? 1.0 - 0.5 * x : (std::isinf(x) ? 0.0 : ome / x);
+            z1 = z_ss + dz * (1.0 - ome);
+            Fm = a.s0 * (z_ss + dz * omex) + a.s1 * (z1 - z[i]) / h + a.s2 * vf;
           }
-          q[i] = q_new;
-          v[i] = v_new;
-          z[i] = z_new;
+          const double a1 = (u[i] - a.b * v[i] - Fm - d0) * inv_m;
+          const double w2 = v[i] + 0.5 * h * a1, a2 = (u[i] - a.b * w2 - Fm - dh) * inv_m;
+          const double w3 = v[i] + 0.5 * h * a2, a3 = (u[i] - a.b * w3 - Fm - dh) * inv_m;
+          const double w4 = v[i] + h * a3, a4 = (u[i] - a.b * w4 - Fm - d1) * inv_m;
+          q_new = q[i] + (h / 6.0) * (v[i] + 2.0 * w2 + 2.0 * w3 + w4);
+          v_new = v[i] + (h / 6.0) * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
+          z_new = z1;
+          vf = 0.5 * (v[i] + v_new);  // corrector velocity
         }
-        if (richardson == 0) {
-          coarse_q = q[i];
-          coarse_v = v[i];
-          coarse_z = z[i];
-        }
-      }
-      if (c.extrapolated) {
-        q[i] += (q[i] - coarse_q) / 3.0;
-        v[i] += (v[i] - coarse_v) / 3.0;
-        z[i] += (z[i] - coarse_z) / 3.0;
+        q[i] = q_new;
+        v[i] = v_new;
+        z[i] = z_new;
       }
     }
     for (double s : {q[0], v[0], z[0], q[1], v[1], z[1]})

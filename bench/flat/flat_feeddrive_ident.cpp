@@ -37,7 +37,6 @@ struct Case {
   double pd_m, kp, kd, obs_m, k_v, k_ed;
   double T, resolution, bound;
   int substeps;
-  bool extrapolated = false;  // exact_extrapolated: n and 2n sub-steps, Richardson-combined
   identify::FitOptions fit;
 };
 
@@ -67,13 +66,13 @@ Case from_parameters(const nlohmann::json& p) {
     c.axis[static_cast<std::size_t>(i)] = {a["mass"], lg["coulomb"], lg["stiction"], lg["stribeck_velocity"],
                                            lg["sigma0"], lg["sigma1"], lg["sigma2"], lg["strength_floor"]};
   }
-  if ((loop["integrator"]["method"] != "exact" && loop["integrator"]["method"] != "exact_extrapolated") ||
-      loop["sensor"]["noise_std"].get<double>() != 0.0 || loop["sensor"]["rounding"] != "nearest" ||
-      loop["io_delay_samples"].get<int>() != 0 || !loop["input_limit"].is_string() || obs["form"] != "corrected" || obs["velocity_source"] != "measured" ||
+  if (loop["integrator"]["method"] != "exact" || loop["sensor"]["noise_std"].get<double>() != 0.0 ||
+      loop["sensor"]["rounding"] != "nearest" || loop["io_delay_samples"].get<int>() != 0 ||
+      !loop["input_limit"].is_string() || obs["form"] != "corrected" || obs["velocity_source"] != "measured" ||
       !obs["gain_scaled_by_mass"].get<bool>() || p["fit"]["directional"].get<bool>())
-    throw std::invalid_argument("flat feeddrive-ident baseline: only the exact or exact_extrapolated integrator, no "
-                                "noise, nearest rounding, no delay or input limit, the corrected observer on "
-                                "measured velocity scaled by the mass, and a non-directional fit");
+    throw std::invalid_argument("flat feeddrive-ident baseline: only the exact integrator, no noise, nearest rounding, "
+                                "no delay or input limit, the corrected observer on measured velocity scaled by the "
+                                "mass, and a non-directional fit");
   c.test = ex["axis"] == "x" ? 0 : 1;
   c.speeds = ex["speeds"].get<std::vector<double>>();
   c.both_directions = ex["both_directions"];
@@ -89,7 +88,6 @@ Case from_parameters(const nlohmann::json& p) {
   c.resolution = loop["sensor"]["resolution"];
   c.bound = loop["state_bound"];
   c.substeps = loop["integrator"]["substeps"];
-  c.extrapolated = loop["integrator"]["method"] == "exact_extrapolated";
   c.fit.identifiability_z = p["fit"]["identifiability_z"];
   c.fit.max_relative_std = p["fit"]["max_relative_std"];
   c.fit.max_condition = p["fit"]["max_condition"];
@@ -97,7 +95,7 @@ Case from_parameters(const nlohmann::json& p) {
 }
 
 void run_flat(const Case& c, Sweep& sw) {
-  const double T = c.T;
+  const double T = c.T, h = T / c.substeps;
   const long samples = std::lround((c.settle + c.average) / T);
   // Observer (Eq. 3, stable form): x = (v̂, d̂), dx/dt = A x + B (f, v), exact ZOH over T.
   const double kde = c.obs_m * c.k_ed;
@@ -186,62 +184,40 @@ void run_flat(const Case& c, Sweep& sw) {
       sw.columns[col++].push_back(y[static_cast<std::size_t>(c.test)]);
       if (k == samples) break;
       // plant: exact bristle step per axis with predictor-corrector frozen velocity, RK4 mechanics
-      // c.extrapolated: the sample twice from its start, n sub-steps of T / n and 2n of T / (2n),
-      // then x_2n + (x_2n − x_n) / 3 (the library's exact_extrapolated_advance)
-      const std::array<double, 2> start_q = q, start_v = v, start_z = z;
-      std::array<double, 2> coarse_q{}, coarse_v{}, coarse_z{};
-      for (int richardson = c.extrapolated ? 0 : 1; richardson < 2; ++richardson) {
-        const int n = c.extrapolated && richardson == 1 ? 2 * c.substeps : c.substeps;
-        const double h = T / n;
-        q = start_q;
-        v = start_v;
-        z = start_z;
-        for (int sub = 0; sub < n; ++sub) {
-          for (std::size_t i = 0; i < 2; ++i) {
-            const Axis& a = c.axis[i];
-            const double inv_m = 1.0 / a.m;
-            double q_new = q[i], v_new = v[i], z_new = z[i], vf = v[i];
-            for (int pass = 0; pass < 2; ++pass) {
-              double z1 = z[i], F = a.s0 * z[i];
-              if (vf != 0.0) {
-                const double rr = vf / a.vs;
-                const double g = a.Ts == a.Tc ? a.Tc : a.Tc + (a.Ts - a.Tc) * std::exp(-rr * rr);
-                double z_ss = 0.0, x = INFINITY;
-                if (g > 0.0) {
-                  z_ss = (vf > 0 ? 1.0 : -1.0) * g / a.s0;
-                  x = a.s0 * std::fabs(vf) * h / g;
-                }
-                const double d0 = z[i] - z_ss, ome = -std::expm1(-x);
-                const double omex = x < 1e-8 ? 1.0 - 0.5 * x : (std::isinf(x) ? 0.0 : ome / x);
-                z1 = z_ss + d0 * (1.0 - ome);
-                F = a.s0 * (z_ss + d0 * omex) + a.s1 * (z1 - z[i]) / h + a.s2 * vf;
+      for (int sub = 0; sub < c.substeps; ++sub) {
+        for (std::size_t i = 0; i < 2; ++i) {
+          const Axis& a = c.axis[i];
+          const double inv_m = 1.0 / a.m;
+          double q_new = q[i], v_new = v[i], z_new = z[i], vf = v[i];
+          for (int pass = 0; pass < 2; ++pass) {
+            double z1 = z[i], F = a.s0 * z[i];
+            if (vf != 0.0) {
+              const double rr = vf / a.vs;
+              const double g = a.Ts == a.Tc ? a.Tc : a.Tc + (a.Ts - a.Tc) * std::exp(-rr * rr);
+              double z_ss = 0.0, x = INFINITY;
+              if (g > 0.0) {
+                z_ss = (vf > 0 ? 1.0 : -1.0) * g / a.s0;
+                x = a.s0 * std::fabs(vf) * h / g;
               }
-              const double a1 = (u[i] - 0.0 * v[i] - F - 0.0) * inv_m;
-              const double w2 = v[i] + 0.5 * h * a1, a2 = (u[i] - 0.0 * w2 - F - 0.0) * inv_m;
-              const double w3 = v[i] + 0.5 * h * a2, a3 = (u[i] - 0.0 * w3 - F - 0.0) * inv_m;
-              const double w4 = v[i] + h * a3, a4 = (u[i] - 0.0 * w4 - F - 0.0) * inv_m;
-              q_new = q[i] + (h / 6.0) * (v[i] + 2.0 * w2 + 2.0 * w3 + w4);
-              v_new = v[i] + (h / 6.0) * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
-              z_new = z1;
-              vf = 0.5 * (v[i] + v_new);  // corrector velocity
+              const double d0 = z[i] - z_ss, ome = -std::expm1(-x);
+              const double omex = x < 1e-8 ? 1.0 - 0.5 * x : (std::isinf(x) ? 0.0 : ome / x);
+              z1 = z_ss + d0 * (1.0 - ome);
+              F = a.s0 * (z_ss + d0 * omex) + a.s1 * (z1 - z[i]) / h + a.s2 * vf;
             }
-            q[i] = q_new;
-            v[i] = v_new;
-            z[i] = z_new;
+            const double a1 = (u[i] - 0.0 * v[i] - F - 0.0) * inv_m;
+            const double w2 = v[i] + 0.5 * h * a1, a2 = (u[i] - 0.0 * w2 - F - 0.0) * inv_m;
+            const double w3 = v[i] + 0.5 * h * a2, a3 = (u[i] - 0.0 * w3 - F - 0.0) * inv_m;
+            const double w4 = v[i] + h * a3, a4 = (u[i] - 0.0 * w4 - F - 0.0) * inv_m;
+            q_new = q[i] + (h / 6.0) * (v[i] + 2.0 * w2 + 2.0 * w3 + w4);
+            v_new = v[i] + (h / 6.0) * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
+            z_new = z1;
+            vf = 0.5 * (v[i] + v_new);  // corrector velocity
           }
-        }
-        if (richardson == 0) {
-          coarse_q = q;
-          coarse_v = v;
-          coarse_z = z;
+          q[i] = q_new;
+          v[i] = v_new;
+          z[i] = z_new;
         }
       }
-      if (c.extrapolated)
-        for (std::size_t i = 0; i < 2; ++i) {
-          q[i] += (q[i] - coarse_q[i]) / 3.0;
-          v[i] += (v[i] - coarse_v[i]) / 3.0;
-          z[i] += (z[i] - coarse_z[i]) / 3.0;
-        }
       for (std::size_t i = 0; i < 2; ++i)
         for (double x : {q[i], v[i], z[i]})
           if (!std::isfinite(x) || std::fabs(x) > c.bound)

@@ -27,10 +27,12 @@
 //          the two combined by Richardson extrapolation, x = x_2n + (x_2n − x_n) / 3 (plant/
 //          fixed_step.hpp, exact_extrapolated_advance): the h² term of exact's error cancels,
 //          third order on smooth motion, 3n sub-steps per sample. GMS slip directions (modes)
-//          are taken from the 2n pass. It needs exact's error to be smooth in the sub-step: on
-//          LuGre contacts (every study plant) ×2 is closer to the reference than exact ×10
-//          (tests/test_exact_extrapolated.cpp); a Walrath-Dahl contact, whose rate jumps with
-//          sgn v, gains nothing from it (use exact there).
+//          are taken from the 2n pass. It needs exact's error to be smooth in the sub-step:
+//          with an ideal sensor, on the LuGre rigid bodies ×2 is closer to the reference than
+//          exact ×10 at about 0.65 of its cost (docs/performance.md); where an encoder's
+//          counts make the velocity chatter through zero (kinks of |v| in every few samples)
+//          it is not, and a Walrath-Dahl contact, whose rate jumps with sgn v, gains nothing
+//          (docs/performance.md gives both; use exact there).
 //  cvode   SUNDIALS CVODE, variable-order BDF with Newton iterations and a dense difference-
 //          quotient Jacobian, restarted at every sample (the input is discontinuous there), with
 //          relative and absolute tolerances `rtol`, `atol`: the reference solver.
