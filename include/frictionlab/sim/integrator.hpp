@@ -30,8 +30,8 @@
 //          are taken from the 2n pass. It needs exact's error to be smooth in the sub-step:
 //          with an ideal sensor, on the LuGre rigid bodies ×2 is closer to the reference than
 //          exact ×10 at about 0.65 of its cost (docs/performance.md); where an encoder's
-//          counts make the velocity chatter through zero (kinks of |v| in every few samples)
-//          it is not, and a Walrath-Dahl contact, whose rate jumps with sgn v, gains nothing
+//          counts make the velocity chatter around zero (the studies' ekbf-rig) it is not,
+//          and a Walrath-Dahl contact, whose rate jumps with sgn v, gains nothing
 //          (docs/performance.md gives both; use exact there).
 //  cvode   SUNDIALS CVODE, variable-order BDF with Newton iterations and a dense difference-
 //          quotient Jacobian, restarted at every sample (the input is discontinuous there), with
