@@ -765,8 +765,10 @@ def ANALYSIS(rows, rt_cpu, wp_by_case, flat_ratios, worst_comp, speedup, all_wal
                   "the target is a cheaper step rather than fewer of them: a contact step that stays accurate at one "
                   "or two sub-steps per period (higher order in the frozen-velocity approximation, or an exponential "
                   "integrator for the mechanics and the bristle together). Both were tried (Speed round 2: "
-                  "`exact_extrapolated` and an exponential prototype): they pay with an ideal sensor, not under the "
-                  "encoders' chatter, where the studies' friction force needs the sub-steps it has.")
+                  "`exact_extrapolated` and an exponential prototype): the extrapolation pays with an ideal sensor but "
+                  "not under the encoders' chatter, where the studies' friction force needs the sub-steps it has; the "
+                  "exponential step was more accurate per sub-step with an ideal sensor, not timed, not tried under "
+                  "chatter.")
         notes.append(s)
     if worst_comp >= COMPONENT_MEDIAN_NS:
         over = sorted((k, v["median_ns"]) for k, v in rows.items()
