@@ -271,8 +271,10 @@ TEST(Sweep, JobsShardsAndMpiGiveTheSameTable) {
 
 TEST(Sweep, KilledMidRunThenResumedLosesAndDuplicatesNothing) {
   const fs::path dir = scratch("kill");
-  // About 1.5 s for the 24 cases on two threads (the sanitizers' build is slower by itself).
-  const fs::path spec = write_spec(dir, "s.yaml", std::getenv("FRICTIONLAB_SANITIZED") ? 3.0 : 12.0);
+  // About 1 s for the 24 cases on two threads (the sanitizers' build is slower by itself). At 12 s
+  // of simulated time per case the whole sweep had become 0.4 s, and on a loaded machine the
+  // signal once came after the last case (a fresh clone's test command, 2026-12-21).
+  const fs::path spec = write_spec(dir, "s.yaml", std::getenv("FRICTIONLAB_SANITIZED") ? 3.0 : 36.0);
   Result r = cli({"sweep", spec.string(), "--db", (dir / "ref.sqlite").string(), "--jobs", "2"}, dir / "ref");
   ASSERT_EQ(r.status, 0) << r.err;
   const std::string ref = table(dir / "ref.sqlite", dir);
