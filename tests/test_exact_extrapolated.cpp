@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: MIT
 // The Richardson-extrapolated `exact` scheme (plant/fixed_step.hpp, exact_extrapolated_advance):
 // its order on smooth sliding against an independent fine RK4 solution (third, where `exact` is
-// second), that a GMS contact's slip directions stay modes, no allocation, and its accuracy
-// against the tight CVODE reference on study-like cases of every plant with an ideal sensor:
-// the error falls from n = 1 to n = 2, and at n = 2 each case's headline metric is within 1e-4
-// relative of the reference (issue 14's accuracy rule).
+// second), that the cost limit counts its 3n sub-steps, that a GMS contact's slip directions
+// stay modes, no allocation, and its accuracy against the tight CVODE reference on study-like
+// cases of every plant with an ideal sensor: the error falls from n = 1 to n = 2, and at n = 2
+// each case's headline metric is within 1e-4 relative of the reference (issue 14's accuracy rule).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -16,6 +16,7 @@
 
 #include "frictionlab/plant/friction_rig.hpp"
 #include "frictionlab/plant/inertia.hpp"
+#include "frictionlab/scenario/scenario.hpp"
 #include "frictionlab/sim/integrator.hpp"
 #include "support/accuracy_cases.hpp"
 #include "support/alloc_guard.hpp"
@@ -81,6 +82,21 @@ TEST(ExactExtrapolated, ThirdOrderOnSmoothSlidingWhereExactIsSecond) {
     EXPECT_GT(errors[2], 1e-12 * std::fabs(ref(0))) << "the error must be well above rounding to measure an order";
     EXPECT_GT(order, lowest);
     EXPECT_LT(order, highest);
+  }
+}
+
+TEST(ExactExtrapolated, CostLimitCountsItsThreeSubStepSetsAndSaysSo) {
+  // 4 s at 1 ms with n = 10000: 4000 periods × 3 × 10000 = 1.2e8 sub-steps, above the default
+  // limit of 1e8, which exact at the same n (4e7) is within.
+  const std::vector<std::string> run{"loop.integrator.substeps=10000"};
+  EXPECT_NO_THROW((void)scenario::load("mass_lugre_pid", {run[0], "loop.integrator.method=exact"}));
+  try {
+    (void)scenario::load("mass_lugre_pid", {run[0], "loop.integrator.method=exact_extrapolated"});
+    ADD_FAILURE() << "1.2e8 sub-steps were accepted";
+  } catch (const std::exception& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("3 x integrator.substeps (exact_extrapolated)"), std::string::npos) << what;
+    EXPECT_NE(what.find("x 30000 = 1.2e+08 plant sub-steps"), std::string::npos) << what;
   }
 }
 

@@ -84,6 +84,15 @@ struct IntegratorParams {
       default: return substeps;
     }
   }
+  // What substeps_bound() counts, for messages.
+  const char* substeps_bound_name() const noexcept {
+    switch (method) {
+      case Method::kCvode: return "1 (cvode)";
+      case Method::kExactAdaptive: return "integrator.max_substeps";
+      case Method::kExactExtrapolated: return "3 x integrator.substeps (exact_extrapolated)";
+      default: return "integrator.substeps";
+    }
+  }
 
   template <class Self, class V>
   static void fields(Self& s, V& v) {

@@ -79,7 +79,7 @@ struct LoopParams {
   RunLimits limits;                 // cost bounds checked before running
 
   // Control periods of a run, and plant sub-steps at most (periods × substeps for the fixed-step
-  // schemes, × max_substeps for exact_adaptive, × 1 for cvode).
+  // schemes, × 3 substeps for exact_extrapolated, × max_substeps for exact_adaptive, × 1 for cvode).
   double periods() const noexcept { return duration / control_period; }
   double steps() const noexcept {
     return periods() * static_cast<double>(integrator.substeps_bound());
@@ -109,10 +109,10 @@ struct LoopParams {
       r.require(false, "record_period", fmt::format("must be <= duration ({} s), got {} s", duration, record_period));
     if (!(steps() <= limits.steps))
       r.require_among(false, {"duration", "control_period", "integrator.substeps", "limits.steps"},
-                fmt::format("/ control_period x integrator.substeps = {} s / {} s x {} = {:.3g} plant sub-steps, more "
+                fmt::format("/ control_period x {} = {} s / {} s x {} = {:.3g} plant sub-steps, more "
                             "than limits.steps = {:.3g}; shorten the run, or raise limits.steps (e.g. --set "
                             "loop.limits.steps={:.0e}, .inf for no limit)",
-                            duration, control_period, integrator.substeps_bound(),
+                            integrator.substeps_bound_name(), duration, control_period, integrator.substeps_bound(),
                             steps(), limits.steps, std::pow(10.0, std::ceil(std::log10(steps())))));
   }
 };
@@ -133,9 +133,9 @@ inline void check_cost(const LoopParams& lp, std::size_t columns,
                        std::size_t held_rows = std::numeric_limits<std::size_t>::max()) {
   if (!(lp.steps() <= lp.limits.steps))
     throw InvalidParameter(fmt::format(
-        "loop.duration / loop.control_period x loop.integrator.substeps = {:.3g} plant sub-steps, more than "
+        "loop.duration / loop.control_period x {} (loop.integrator) = {:.3g} plant sub-steps, more than "
         "loop.limits.steps = {:.3g}; shorten the run or raise loop.limits.steps",
-        lp.steps(), lp.limits.steps));
+        lp.integrator.substeps_bound_name(), lp.steps(), lp.limits.steps));
   const double mib = trace_bytes(lp, columns, held_rows) / (1024.0 * 1024.0);
   if (!(mib <= lp.limits.trace_mb) && mib < trace_bytes(lp, columns) / (1024.0 * 1024.0))
     throw InvalidParameter(fmt::format(
