@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <random>
 
@@ -89,6 +90,55 @@ TEST(LuGre, DerivativeAgreesWithExactStepForSmallSteps) {
   const double v = 0.003, h = 1e-9;
   const double fd = (advance_exact(p, s, v, 1.0, h).state - s.z) / h;
   EXPECT_NEAR(fd, z_dot(p, s, v), 1e-5 * std::fabs(z_dot(p, s, v)));
+}
+
+// The ramped step against the time-varying ODE dz/dt = v − σ0 |v| z / (λ(t) g(v)), λ linear over
+// the step, solved by RK4 at 1/20000 of the step. From the steady state of the start level (a
+// contact sliding while its level changes, as in ekbf-sim) the ramp keeps the bristle's lag
+// behind the level, which the frozen-level step misses: measured z errors 5.7e-10 against 8.7e-8
+// and mean-force errors 4.0e-5 against 6.3e-3 N m (F = 0.2455 N m). From a bristle far from its
+// steady state both are first order in the level's change (the rate a is frozen at the end
+// level), the ramp still 2.3x better in z. Equal levels give the frozen step bit for bit.
+TEST(LuGre, RampedStepFollowsAChangingLevel) {
+  const auto p = gear_lugre();
+  const double v = 0.01, h = 1e-3, l0 = 0.5, l1 = 0.49;
+  for (const bool from_steady : {true, false}) {
+    const LuGreState s{from_steady ? strength(p, v, l0) / p.sigma0 : 0.3 * z_bound(p)};
+    const auto rhs = [&](double t, double z) {
+      return v - p.sigma0 * std::fabs(v) * z / strength(p, v, l0 + (l1 - l0) * t / h);
+    };
+    double z = s.z, z_integral = 0.0;  // z(h) and ∫z dt (Simpson-weighted RK4 stages)
+    const int n = 20000;
+    const double dt = h / n;
+    for (int i = 0; i < n; ++i) {
+      const double t = i * dt;
+      const double k1 = rhs(t, z), k2 = rhs(t + 0.5 * dt, z + 0.5 * dt * k1), k3 = rhs(t + 0.5 * dt, z + 0.5 * dt * k2),
+                   k4 = rhs(t + dt, z + dt * k3);
+      z_integral += dt / 6.0 * (z + 2.0 * (z + 0.5 * dt * k1) + 2.0 * (z + 0.5 * dt * k2) + (z + dt * k3));
+      z += dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    }
+    const double mean_force = p.sigma0 * z_integral / h + p.sigma1 * (z - s.z) / h + p.sigma2 * v;
+    const ExactStep ramped = advance_exact_ramped(p, s, v, l0, l1, h), frozen = advance_exact(p, s, v, l1, h);
+    const double ramped_error = std::fabs(ramped.state - z), frozen_error = std::fabs(frozen.state - z);
+    std::printf("from %s: z error ramped %.2e, frozen %.2e; force error ramped %.2e, frozen %.2e of %.4f N m\n",
+                from_steady ? "steady state" : "a transient", ramped_error, frozen_error,
+                std::fabs(ramped.mean_force - mean_force), std::fabs(frozen.mean_force - mean_force), mean_force);
+    if (from_steady) {
+      EXPECT_LT(ramped_error, 0.02 * frozen_error);
+      EXPECT_LT(std::fabs(ramped.mean_force - mean_force), 1e-3 * mean_force);
+      EXPECT_GT(std::fabs(frozen.mean_force - mean_force), 1e-2 * mean_force);
+    } else {
+      EXPECT_LT(ramped_error, 0.7 * frozen_error);
+    }
+  }
+  const LuGreState s{0.3 * z_bound(p)};
+  const ExactStep same = advance_exact_ramped(p, s, v, l1, l1, h), plain = advance_exact(p, s, v, l1, h);
+  EXPECT_EQ(same.state, plain.state);
+  EXPECT_EQ(same.mean_force, plain.mean_force);
+  // A level falling to zero: the bristle ends at 0 with a finite mean force, as the frozen step.
+  const ExactStep to_zero = advance_exact_ramped(p, s, v, 0.2, 0.0, h);
+  EXPECT_EQ(to_zero.state, 0.0);
+  EXPECT_TRUE(std::isfinite(to_zero.mean_force));
 }
 
 TEST(Dahl, SettlesToSignedCoulombLevel) {

@@ -120,13 +120,28 @@ void run_flat(const Case& c, Trace& tr) {
     tr.f_est.push_back(0.0);
     tr.v_est.push_back(vel);
     if (k == samples) break;
-    // plant: exact bristle step (velocity of the load frozen, predictor-corrector), RK4 mechanics
+    // plant: exact bristle step (velocity of the load frozen, predictor-corrector; the level ramps over the
+    // sub-step, friction::advance_exact_over_levels), RK4 mechanics
     for (int i = 0; i < c.substeps; ++i) {
-      const double lv = level(t + i * h + h);
+      const double lv = level(t + i * h + h), lv_start = level(t + i * h);
       double n0 = 0, n1 = 0, n2 = 0, n3 = 0, n4 = 0, v = x3;
       for (int pass = 0; pass < 2; ++pass) {
         double z1 = x4, F = c.s0 * x4;
-        if (v != 0.0) {
+        if (v != 0.0 && lv_start != lv) {
+          // the level ramps from lv_start to lv: z_ss moves, the bristle lags it by ż_ss / a
+          const double q = v / c.vs, base = c.Tc + (c.Ts - c.Tc) * std::exp(-q * q), g = lv * base;
+          const double sg = v > 0 ? 1.0 : -1.0;
+          const double z_ss0 = sg * lv_start * base / c.s0, z_ss1 = sg * g / c.s0;
+          double x = INFINITY, lag = 0.0;
+          if (g > 0.0) {
+            x = c.s0 * std::fabs(v) * h / g;
+            lag = (z_ss1 - z_ss0) / x;
+          }
+          const double d0 = x4 - z_ss0 + lag, ome = -std::expm1(-x);
+          const double omex = x < 1e-8 ? 1.0 - 0.5 * x : (std::isinf(x) ? 0.0 : ome / x);
+          z1 = z_ss1 - lag + d0 * (1.0 - ome);
+          F = c.s0 * (0.5 * (z_ss0 + z_ss1) - lag + d0 * omex) + c.s1 * (z1 - x4) / h + c.s2 * v;
+        } else if (v != 0.0) {
           const double q = v / c.vs, g = lv * (c.Tc + (c.Ts - c.Tc) * std::exp(-q * q));
           double z_ss = 0.0, x = INFINITY;
           if (g > 0.0) {

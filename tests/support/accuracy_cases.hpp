@@ -45,9 +45,9 @@ inline std::vector<AccuracyCase> accuracy_cases() {
        false},
       {"rigid body, LuGre (ekbf-rig)", "ekbf_rig",
        {"loop.sensor.resolution=0", s ? "loop.duration=2" : "loop.duration=4"}, {"theta"}, "rms_error_rad"},
-      // The gear train's error is set mostly by the friction level λ(t), taken at the end of each
-      // sub-step (friction::advance_exact): first order in the sub-step and not in the estimate,
-      // so it falls only slightly with the tolerance (6.20e-8 to 6.07e-8 rad, measured).
+      // The gear train's friction level λ(t) changes: the exact step ramps it over each sub-step
+      // (friction::advance_exact_over_levels; taken at the sub-step's end before, its first-order
+      // error held the gear train's error at 6.2e-8 rad whatever the tolerance).
       {"gear train (ekbf-sim/A4.36mrad_pid)", "ekbf_sim", {s ? "loop.duration=0.2" : "loop.duration=1"}, {"theta"},
        "rms_error_rad"},
       {"feed drive (feeddrive/smc)", "feeddrive_circle",

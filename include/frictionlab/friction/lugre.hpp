@@ -125,4 +125,30 @@ inline ExactStep advance_exact(const LuGreParams& p, const LuGreState& s, double
   return advance_exact_with_strength(p, s, v, strength(p, v, level), h);
 }
 
+// The same step with the level ramping linearly from level_start to level_end over h (a level
+// schedule λ(t)). z_ss = sgn(v) g / σ0 then moves at the rate ż_ss = (z_ss,end − z_ss,start) / h,
+// and with the relaxation rate a = σ0 |v| / g taken at the end level, dz/dt = a (z_ss(t) − z) is
+// solved in closed form: z(τ) = z_ss(τ) − ż_ss / a + (z0 − z_ss,start + ż_ss / a) e^(−a τ). The
+// bristle's lag ż_ss / a behind a changing level, which a level frozen over the step misses (its
+// error is first order in h), is kept; at g_end = 0 (a = ∞) z follows z_ss(t) and ends at 0, as
+// the frozen-level step does. Equal levels take advance_exact itself (bit for bit).
+inline ExactStep advance_exact_ramped(const LuGreParams& p, const LuGreState& s, double v, double level_start,
+                                      double level_end, double h) noexcept {
+  if (level_start == level_end || v == 0.0) return advance_exact(p, s, v, level_end, h);
+  const double base = strength(p, v, 1.0);  // g = λ · base
+  const double g_end = level_end * base;
+  const double sg = signum(v);
+  const double z_ss0 = sg * level_start * base / p.sigma0, z_ss1 = sg * g_end / p.sigma0;
+  double x = std::numeric_limits<double>::infinity(), lag = 0.0;  // a h, and ż_ss / a
+  if (g_end > 0.0) {
+    x = p.sigma0 * std::fabs(v) * h / g_end;
+    lag = (z_ss1 - z_ss0) / x;
+  }
+  const double d0 = s.z - z_ss0 + lag;
+  const Relaxation r = relaxation(x);
+  const double z1 = z_ss1 - lag + d0 * r.left;
+  const double z_mean = 0.5 * (z_ss0 + z_ss1) - lag + d0 * r.mean;
+  return {z1, p.sigma0 * z_mean + p.sigma1 * (z1 - s.z) / h + p.sigma2 * v};
+}
+
 }  // namespace frictionlab::friction

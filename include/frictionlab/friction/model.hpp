@@ -219,6 +219,16 @@ inline double advance_exact_at_level(const Model& m, double* x, int rows, double
 inline double advance_exact(const Model& m, double* x, int rows, double v, double t, double h) noexcept {
   return advance_exact_at_level(m, x, rows, v, m.level.at(t + h), h);
 }
+// The step with the level ramping linearly from level_start = λ(t) to level_end = λ(t + h): LuGre
+// keeps the bristle's lag behind the changing level (lugre.hpp, advance_exact_ramped); the other
+// models take the end level as advance_exact_at_level does. Equal levels: advance_exact_at_level.
+inline double advance_exact_over_levels(const Model& m, double* x, int rows, double v, double level_start,
+                                        double level_end, double h) noexcept {
+  if (m.kind != Kind::kLuGre || level_start == level_end) return advance_exact_at_level(m, x, rows, v, level_end, h);
+  const ExactStep e = advance_exact_ramped(m.lugre, LuGreState{x[0]}, v, level_start, level_end, h);
+  x[0] = e.state;
+  return e.mean_force;
+}
 
 // Commits the discrete part of the state (GMS slip directions) at velocity v; no-op otherwise.
 // RK4 and CVODE hold the slip directions over an integration interval; calling this between

@@ -7,9 +7,10 @@
 //
 //  rk4_step    classical Runge-Kutta 4 on plant::derivatives.
 //  exact_step  each contact's friction state advanced in closed form for the contact velocity
-//              frozen over the step (friction::advance_exact), the mechanics by RK4 with each
-//              friction force held at its exact mean over the step; the frozen velocity is the
-//              mean of the start and a predicted end velocity (predictor-corrector, order 2).
+//              frozen over the step and its level ramping from λ(t) to λ(t + h)
+//              (friction::advance_exact_over_levels), the mechanics by RK4 with each friction
+//              force held at its exact mean over the step; the frozen velocity is the mean of the
+//              start and a predicted end velocity (predictor-corrector, order 2).
 //  exact_adaptive_advance  exact_step over one sample with the sub-steps chosen by error
 //              control from the predictor-corrector difference (below).
 //  exact_extrapolated_advance  exact_step over one sample at n and at 2n sub-steps, combined
@@ -37,18 +38,21 @@ void rk4_step(const Plant& plant, typename Plant::StateVector& x, const typename
 namespace detail {
 // One sub-step with each contact's velocity frozen at v_frozen[c]: friction states in closed
 // form, mechanics by RK4 with each friction force held at its exact mean over the sub-step
-// (returned in mean_force). level_end[c] is contact c's friction level at t + h.
+// (returned in mean_force). level_start[c], level_end[c] are contact c's friction level at t and
+// t + h (friction::advance_exact_over_levels).
 template <class Plant>
 typename Plant::StateVector frozen_velocity_step(const Plant& plant, const typename Plant::StateVector& x,
                                                  const typename Plant::InputVector& u, double t, double h,
                                                  const std::array<double, Plant::kContacts>& v_frozen,
+                                                 const std::array<double, Plant::kContacts>& level_start,
                                                  const std::array<double, Plant::kContacts>& level_end,
                                                  ContactForces<Plant::kContacts>& mean_force) noexcept {
   std::array<ContactStateBuffer<Plant>, static_cast<std::size_t>(Plant::kContacts)> next_state{};
   for (int c = 0; c < Plant::kContacts; ++c) {
     load_contact_state(plant, x, c, next_state[c]);
-    mean_force[c] = friction::advance_exact_at_level(plant.contact_model(c), next_state[c].data(),
-                                                     contact_state_capacity<Plant>(), v_frozen[c], level_end[c], h);
+    mean_force[c] = friction::advance_exact_over_levels(plant.contact_model(c), next_state[c].data(),
+                                                        contact_state_capacity<Plant>(), v_frozen[c], level_start[c],
+                                                        level_end[c], h);
   }
   const auto k1 = plant.mechanical_derivatives(x, u, t, mean_force);
   const auto k2 = plant.mechanical_derivatives((x + 0.5 * h * k1).eval(), u, t + 0.5 * h, mean_force);
@@ -66,16 +70,18 @@ template <bool kEstimate, class Plant>
 double exact_step_estimated(const Plant& plant, typename Plant::StateVector& x, const typename Plant::InputVector& u,
                             double t, double h,
                             const std::array<double, static_cast<std::size_t>(Plant::kContacts)>& inverse_scale) noexcept {
-  std::array<double, static_cast<std::size_t>(Plant::kContacts)> v0{}, v_mid{}, level_end{};
+  std::array<double, static_cast<std::size_t>(Plant::kContacts)> v0{}, v_mid{}, level_start{}, level_end{};
   ContactForces<Plant::kContacts> f_pred{}, f_corr{}, f_start{};
   if constexpr (kEstimate) f_start = contact_forces(plant, x, t);
   for (int c = 0; c < Plant::kContacts; ++c) {
     v0[c] = plant.contact_velocity(x, c);
-    level_end[c] = plant.contact_model(c).level.at(t + h);  // one sine per contact, for both passes
+    const friction::LevelSchedule& level = plant.contact_model(c).level;  // for both passes:
+    level_end[c] = level.at(t + h);
+    level_start[c] = level.constant() ? level_end[c] : level.at(t);
   }
-  const auto predicted = frozen_velocity_step(plant, x, u, t, h, v0, level_end, f_pred);
+  const auto predicted = frozen_velocity_step(plant, x, u, t, h, v0, level_start, level_end, f_pred);
   for (int c = 0; c < Plant::kContacts; ++c) v_mid[c] = 0.5 * (v0[c] + plant.contact_velocity(predicted, c));
-  x = frozen_velocity_step(plant, x, u, t, h, v_mid, level_end, f_corr);
+  x = frozen_velocity_step(plant, x, u, t, h, v_mid, level_start, level_end, f_corr);
   double e = 0.0;
   if constexpr (kEstimate) {
     const auto f_end = contact_forces(plant, x, t + h);

@@ -6,7 +6,8 @@
 //          on smooth dynamics; a stiff bristle (σ0|v|/g large, e.g. when the friction level goes
 //          to zero) makes it unstable, so it is refused for such scenarios (see sim/loop.hpp).
 //  exact   per sub-step: each contact's friction state (LuGre z, Dahl F) is advanced in closed
-//          form for the contact velocity frozen over the sub-step, and the mechanics take an RK4
+//          form for the contact velocity frozen over the sub-step (a LuGre contact's level ramping
+//          linearly from λ(t) to λ(t + h), its bristle lagging it), and the mechanics take an RK4
 //          step with each friction force held at its exact mean over the sub-step; the frozen
 //          velocity is the mean of the start and a predicted end velocity (predictor-corrector).
 //          Stable at any sub-step for the friction states (no division by the strength g, which
