@@ -72,7 +72,7 @@ TEST(ExactExtrapolated, ThirdOrderOnSmoothSlidingWhereExactIsSecond) {
 
   for (const auto& [method, lowest, highest] :
        {std::tuple{sim::Method::kExact, 1.8, 2.3}, std::tuple{sim::Method::kExactExtrapolated, 2.8, 3.6}}) {
-    std::vector<double> errors;  // measured: exact orders 1.91, 1.97; extrapolated 3.27, 3.28
+    std::vector<double> errors;  // measured: exact orders 1.97, 1.99; extrapolated 3.28, 3.24
     for (double period : {2e-3, 1e-3, 5e-4})
       errors.push_back(std::fabs(sliding_end(body, method, period)(0) - ref(0)));
     const double order = std::log2(errors[1] / errors[2]);
@@ -88,10 +88,10 @@ TEST(ExactExtrapolated, ThirdOrderOnSmoothSlidingWhereExactIsSecond) {
 TEST(ExactExtrapolated, CostLimitCountsItsThreeSubStepSetsAndSaysSo) {
   // 4 s at 1 ms with n = 10000: 4000 periods × 3 × 10000 = 1.2e8 sub-steps, above the default
   // limit of 1e8, which exact at the same n (4e7) is within.
-  const std::vector<std::string> run{"loop.integrator.substeps=10000"};
-  EXPECT_NO_THROW((void)scenario::load("mass_lugre_pid", {run[0], "loop.integrator.method=exact"}));
+  const std::string substeps = "loop.integrator.substeps=10000";
+  EXPECT_NO_THROW((void)scenario::load("mass_lugre_pid", {substeps, "loop.integrator.method=exact"}));
   try {
-    (void)scenario::load("mass_lugre_pid", {run[0], "loop.integrator.method=exact_extrapolated"});
+    (void)scenario::load("mass_lugre_pid", {substeps, "loop.integrator.method=exact_extrapolated"});
     ADD_FAILURE() << "1.2e8 sub-steps were accepted";
   } catch (const std::exception& e) {
     const std::string what = e.what();
