@@ -27,7 +27,9 @@ function(frictionlab_hal_module name)
   target_include_directories(${name} SYSTEM PRIVATE ${FRICTIONLAB_LINUXCNC_INCLUDE_DIR})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_compile_definitions(${name} PRIVATE RTAPI USPACE SIM _GNU_SOURCE realtime __MODULE__)
-  target_compile_options(${name} PRIVATE -fno-fast-math -mieee-fp -fno-unsafe-math-optimizations -Wno-volatile)
+  # LinuxCNC's headers use volatile in ways C++20 deprecates; GCC and clang name the warning differently.
+  target_compile_options(${name} PRIVATE -fno-fast-math -mieee-fp -fno-unsafe-math-optimizations
+                         $<IF:$<CXX_COMPILER_ID:GNU>,-Wno-volatile,-Wno-deprecated-volatile>)
   target_link_options(${name} PRIVATE -Wl,-Bsymbolic -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/src/module.ver)
   set_property(TARGET ${name} APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/module.ver)
   target_link_libraries(${name} PRIVATE frictionlab::rt frictionlab_warnings)

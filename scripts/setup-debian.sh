@@ -18,7 +18,7 @@ packages=(
   python3-numpy python3-scipy  # the scipy peer baseline in bench/
   pybind11-dev python3-dev python3-pytest python3-matplotlib python3-venv  # the Python package (python/)
   time                   # GNU /usr/bin/time: wall time and peak memory in scripts/performance.py
-  clang                  # libFuzzer target of the CSV reader (tests/fuzz/; skipped without it)
+  clang                  # the release and sanitize presets' compiler; the libFuzzer targets (tests/fuzz/)
   libsqlite3-dev         # sweep databases
   libopenmpi-dev openmpi-bin   # sweep over MPI ranks (optional at build time: found or not)
   linuxcnc-uspace linuxcnc-uspace-dev  # flcomp/flplant HAL components and their halrun tests (linuxcnc/)

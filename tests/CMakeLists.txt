@@ -32,25 +32,12 @@ endif()
 # add_dependencies would hold every test object back until the command line is linked, leaving a
 # core idle for minutes in the sanitizer build). A file-level link dependency: Ninja builds it.
 set_property(TARGET frictionlab_tests APPEND PROPERTY LINK_DEPENDS $<TARGET_FILE:frictionlab_cli>)
-# In a GCC build the test code is compiled by clang when it is installed (issue 9: the test
-# command's time). GCC 12 spends 2-3x longer than clang 14 instantiating the tests' many
-# fixed-size Eigen types (test_estimate_kalman.cpp: 174 s against 63 s; all test code: 434 s
-# against 225 s of CPU), while the library, the studies, the command line and the benchmarks, the
-# code users run, stay with the configured compiler and are what the tests link and call. Both
-# compilers give every study's results.json and report byte for byte the same (checked by hand,
-# docs/architecture.md). Off: -DFRICTIONLAB_TESTS_WITH_CLANG=OFF.
+# clang, the presets' compiler, also builds the libFuzzer targets below.
 find_program(FRICTIONLAB_CLANGXX NAMES clang++-14 clang++)
-option(FRICTIONLAB_TESTS_WITH_CLANG "compile the test code with clang in a GCC build" ON)
-if(FRICTIONLAB_TESTS_WITH_CLANG AND FRICTIONLAB_CLANGXX AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  set(launch ${PROJECT_SOURCE_DIR}/cmake/compile_with.sh ${FRICTIONLAB_CLANGXX} ${CMAKE_CXX_COMPILER} ${CMAKE_CXX_COMPILER_LAUNCHER})
-  set_target_properties(frictionlab_test_support frictionlab_tests PROPERTIES
-                        CXX_COMPILER_LAUNCHER "${launch}")
-endif()
 # The tests run the library's own copy of every inline function and template it emits. Such a
 # function, emitted by both the tests and the library, is one COMDAT group at link time and the
 # linker keeps the first copy it reads; the test objects come first on a link line, so the library
-# would otherwise run the tests' copies: clang's in a GCC build, and unoptimised ones in the
-# sanitizer stage, which compiles the test code at -O0 (FRICTIONLAB_UNOPTIMISED_TARGETS; that
+# would otherwise run the tests' copies, unoptimised ones in the sanitizer stage, which compiles the test code at -O0 (FRICTIONLAB_UNOPTIMISED_TARGETS; that
 # halves its instrumented compile, and with the tests' copies kept the in-process study tests ran
 # 5-12 times longer). The library's archives are therefore read whole, ahead of the test objects.
 set(first "")
