@@ -29,13 +29,15 @@ import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
-# Targets of issue 5 (benchmark figures on this 2-core machine, not timed tests).
+# Targets of issue 5, with speed round 2's (issue 14) where it tightened them (benchmark figures on
+# this 2-core machine, not timed tests).
 COMPONENT_MEDIAN_NS = 1000.0
 REALTIME_FACTOR = 1000.0
-FLAT_RATIO = 1.5
+FLAT_RATIO = 1.3
 SCIPY_SPEEDUP = 100.0
-REPRODUCE_WALL_S = 10.0
-REPRODUCE_RSS_MB = 200.0
+REPRODUCE_WALL_S = 3.0
+REPRODUCE_ONE_CORE_S = 5.0
+REPRODUCE_RSS_MB = 64.0
 
 
 # Peer baselines (bench/peer/scipy_peer.py CASE): frictionlab's scenario, overrides and metrics
@@ -109,7 +111,18 @@ def log(msg):
     print(f"[performance] {msg}", file=sys.stderr, flush=True)
 
 
-def machine():
+def built_compiler(build):
+    """The first line of `--version` of the compiler the build tree was configured with."""
+    compiler = "c++"
+    with open(os.path.join(build, "CMakeCache.txt")) as f:
+        for line in f:
+            if line.startswith("CMAKE_CXX_COMPILER:"):
+                compiler = line.split("=", 1)[1].strip()
+                break
+    return sh([compiler, "--version"]).stdout.splitlines()[0]
+
+
+def machine(build):
     cpu = "unknown"
     with open("/proc/cpuinfo") as f:
         for line in f:
@@ -123,13 +136,12 @@ def machine():
                 mem_kb = int(line.split()[1])
     commit = sh(["git", "rev-parse", "--short", "HEAD"]).stdout.strip()
     dirty = sh(["git", "status", "--porcelain", "--untracked-files=no"]).stdout.strip() != ""
-    gxx = sh(["g++", "--version"]).stdout.splitlines()[0]
     return {
         "nproc": sh(["nproc"]).stdout.strip(),
         "cpu": cpu,
         "memory_GiB": round(mem_kb / 1048576, 1),
         "kernel": platform.release(),
-        "compiler": gxx,
+        "compiler": built_compiler(build),
         "commit": commit + (" (with uncommitted changes)" if dirty else ""),
         "date": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
         "load_before": os.getloadavg(),
@@ -240,7 +252,7 @@ def main():
     for exe in (bench, wp, memrun, cli):
         if not os.access(exe, os.X_OK):
             sys.exit(f"{exe} not built: cmake --preset release && cmake --build --preset release")
-    m = machine()
+    m = machine(a.build)
     raw = {"machine": m, "reps": reps, "min_time": min_time}
     t_start = time.time()
 
@@ -510,9 +522,10 @@ build/release/apps/frictionlab/frictionlab reproduce STUDY --quiet --set loop.in
         [f"≥ {SCIPY_SPEEDUP:.0f}× faster than scipy on equal work",
          ", ".join(f"{pr['name']}: {pr['speedup']:.0f}×" for pr in peers),
          verdict(speedup >= SCIPY_SPEEDUP and all(pr["equal_work"] for pr in peers))],
-        [f"`frictionlab reproduce` (all studies) ≤ {REPRODUCE_WALL_S:.0f} s wall", f"{all_wall:.2f} s (default --jobs {default_jobs})" +
+        [f"`frictionlab reproduce` (all studies) ≤ {REPRODUCE_WALL_S:.0f} s wall, ≤ {REPRODUCE_ONE_CORE_S:.0f} s on one core",
+         f"{all_wall:.2f} s (default --jobs {default_jobs})" +
          (f"; {one_core:.2f} s on one core (--jobs 1)" if one_core is not None else ""),
-         verdict(all_wall <= REPRODUCE_WALL_S)],
+         verdict(all_wall <= REPRODUCE_WALL_S and (one_core is None or one_core <= REPRODUCE_ONE_CORE_S))],
         [f"`frictionlab reproduce` ≤ {REPRODUCE_RSS_MB:.0f} MB peak", f"{all_rss:.1f} MB", verdict(all_rss <= REPRODUCE_RSS_MB)],
         ["memory grows with what is recorded, not with sub-steps",
          f"×100 sub-steps: {mem_default/1024:.1f} → {mem_substeps/1024:.1f} MB; see the memory table",
@@ -714,7 +727,7 @@ against 1 % of the largest x tracking error.
         md.append("\n" + flcomp_section(flcomp))
     md.append("\n## Where a target is missed, why, and what would close it\n")
     md.append(ANALYSIS(rows, rt_cpu, wp_by_case, flat_ratios, worst_comp, speedup, all_wall, all_rss, whole,
-                       sweep_by_study))
+                       sweep_by_study, one_core=one_core))
     # The speed round 2 notes (measured by hand, commands beside the numbers) and the Python
     # package's section (python/bench/bench_python.py) are not measured here; keep them.
     if os.path.exists(a.out):
@@ -728,7 +741,8 @@ against 1 % of the largest x tracking error.
         f.write("\n".join(md))
 
 
-def ANALYSIS(rows, rt_cpu, wp_by_case, flat_ratios, worst_comp, speedup, all_wall, all_rss, whole, sweep_by_study):
+def ANALYSIS(rows, rt_cpu, wp_by_case, flat_ratios, worst_comp, speedup, all_wall, all_rss, whole, sweep_by_study,
+             one_core=None):
     notes = []
     slow = {k: v for k, v in rt_cpu.items() if v < REALTIME_FACTOR}
     if slow:
@@ -787,10 +801,10 @@ def ANALYSIS(rows, rt_cpu, wp_by_case, flat_ratios, worst_comp, speedup, all_wal
                   "as the discrete form does for Φ and Qd), leaving only the state equation to integrate.")
         notes.append(s)
     if any(c > FLAT_RATIO for c, _ in flat_ratios.values()):
-        notes.append("**Flat ratio.** frictionlab exceeds 1.5× its flat baseline for a case above.")
+        notes.append(f"**Flat ratio.** frictionlab exceeds {FLAT_RATIO}× its flat baseline for a case above.")
     if speedup < SCIPY_SPEEDUP:
         notes.append("**scipy.** The speed-up over scipy is under 100×.")
-    if all_wall > REPRODUCE_WALL_S or all_rss > REPRODUCE_RSS_MB:
+    if all_wall > REPRODUCE_WALL_S or all_rss > REPRODUCE_RSS_MB or (one_core or 0.0) > REPRODUCE_ONE_CORE_S:
         heavy = sorted(((k[len("BM_case/"):], v["cpu_ns"] * 1e-9) for k, v in rows.items() if k.startswith("BM_case/")),
                        key=lambda kv: -kv[1])
         total = sum(x for _, x in heavy)
