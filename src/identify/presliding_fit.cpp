@@ -38,7 +38,9 @@ struct LuGreModel {
     return q;
   }
   State initial(const Params& q, double f0) const { return {f0 / q.sigma0}; }
-  double step(const Params& q, State& s, double v, double h) const {
+  // Inlined into the fit's prediction loops: clang left it a call, and presliding-ident took
+  // 0.89x the CPU once it was inlined (docs/performance.md, "The Release build by clang").
+  [[gnu::always_inline]] double step(const Params& q, State& s, double v, double h) const {
     const double g = friction::strength(q, v);  // the step and the force share it (one exp)
     s.z = friction::advance_exact_with_strength(q, s, v, g, h).state;
     return friction::force_with_strength(q, s, v, g);
