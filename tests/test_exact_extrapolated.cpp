@@ -149,9 +149,13 @@ TEST(ExactExtrapolated, ConvergesToCvodeOnEveryPlant) {
       // measured 1.6e-3 at ×1, 4.1e-4 at ×2 (6.2e-4 over the sanitizer run's 1 s), 2.2e-5 at ×5,
       // 1.3e-4 at ×10 over 2 s against exact ×10's 7.1e-5, so there only a consistency bound of
       // 1e-3 is held (the scheme is not recommended for that model: sim/integrator.hpp).
-      if (std::string(n) == "2") EXPECT_LT(rel, c.converges ? 1e-4 : 1e-3) << c.name << ": the accuracy rule at ×2";
+      if (std::string(n) == "2") {
+        EXPECT_LT(rel, c.converges ? 1e-4 : 1e-3) << c.name << ": the accuracy rule at ×2";
+      }
     }
     std::printf("\n");
-    if (c.converges) EXPECT_LT(errors[1], errors[0]) << c.name;
+    if (c.converges) {
+      EXPECT_LT(errors[1], errors[0]) << c.name;
+    }
   }
 }

@@ -131,8 +131,13 @@ TEST(LuGre, RampedStepFollowsAChangingLevel) {
       EXPECT_LT(ramped_error, 0.7 * frozen_error);
     }
   }
+  // The inputs read through volatile: GCC folds a libm call on constants with exact arithmetic
+  // at compile time where it can see them, and may do so for one of two calls and not the other
+  // (1 ulp apart under GCC 12); at run time both calls take the same code.
+  const volatile double opaque_v = v, opaque_level = l1, opaque_h = h;
   const LuGreState s{0.3 * z_bound(p)};
-  const ExactStep same = advance_exact_ramped(p, s, v, l1, l1, h), plain = advance_exact(p, s, v, l1, h);
+  const ExactStep same = advance_exact_ramped(p, s, opaque_v, opaque_level, opaque_level, opaque_h),
+                  plain = advance_exact(p, s, opaque_v, opaque_level, opaque_h);
   EXPECT_EQ(same.state, plain.state);
   EXPECT_EQ(same.mean_force, plain.mean_force);
   // A level falling to zero: the bristle ends at 0 with a finite mean force, as the frozen step.
