@@ -39,7 +39,8 @@ find_program(FRICTIONLAB_CLANGXX NAMES clang++-14 clang++)
 # linker keeps the first copy it reads; the test objects come first on a link line, so the library
 # would otherwise run the tests' copies: unoptimised ones in the sanitizer stage, which compiles
 # the test code at -O0 (FRICTIONLAB_UNOPTIMISED_TARGETS; that halves its instrumented compile, and
-# with the tests' copies kept the in-process study tests ran 5-12 times longer). The library's archives are therefore read whole, ahead of the test objects.
+# with the tests' copies kept the in-process study tests ran 5-12 times longer). The library's
+# archives are therefore read whole, ahead of the test objects.
 set(first "")
 get_property(layers DIRECTORY ${PROJECT_SOURCE_DIR} PROPERTY FRICTIONLAB_LAYERS)
 list(TRANSFORM layers PREPEND frictionlab_)
