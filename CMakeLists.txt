@@ -43,6 +43,20 @@ else()
   find_package(nlohmann_json 3 REQUIRED)
 endif()
 
+# libFuzzer targets (tests/fuzz): in a clang build with AddressSanitizer (the sanitize preset),
+# where the whole library already carries ASan and UBSan; the parsers they fuzz get libFuzzer's
+# coverage instrumentation there (src/CMakeLists.txt) and nothing is compiled a second time.
+set(FRICTIONLAB_FUZZ_DEFAULT OFF)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang" AND CMAKE_CXX_FLAGS MATCHES "-fsanitize=[^ ]*address")
+  set(FRICTIONLAB_FUZZ_DEFAULT ON)
+endif()
+option(FRICTIONLAB_BUILD_FUZZERS "Build the libFuzzer targets (needs clang and -fsanitize=address in CMAKE_CXX_FLAGS)"
+       ${FRICTIONLAB_FUZZ_DEFAULT})
+if(FRICTIONLAB_BUILD_FUZZERS AND NOT FRICTIONLAB_FUZZ_DEFAULT)
+  message(FATAL_ERROR "FRICTIONLAB_BUILD_FUZZERS needs clang and -fsanitize=address in CMAKE_CXX_FLAGS "
+          "(compiler ${CMAKE_CXX_COMPILER_ID}, CMAKE_CXX_FLAGS '${CMAKE_CXX_FLAGS}'): the sanitize preset has both")
+endif()
+
 # Warnings for our own targets only.
 add_library(frictionlab_warnings INTERFACE)
 target_compile_options(frictionlab_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow

@@ -13,9 +13,13 @@
 #   frictionlab::frictionlab           all of them
 set(FRICTIONLAB_INCLUDE_DIRS $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
     $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-# The fuzz targets (tests/fuzz) link their own instrumented copies of the parsers in place of the
-# library's, so each parser stays an object of its own in its archive (outside the unity batches).
-set_source_files_properties(core/fields.cpp scenario/scenario.cpp sweep/spec.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+# The parsers that the fuzz targets (tests/fuzz) explore carry libFuzzer's coverage counters
+# where those are built (a sanitized clang build); a source with options of its own is compiled
+# outside the unity batches.
+if(FRICTIONLAB_BUILD_FUZZERS)
+  set_source_files_properties(core/fields.cpp io/csv.cpp scenario/scenario.cpp sweep/spec.cpp
+                              PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
+endif()
 # The estimators' explicit instantiations are compiled one file each: together in one unity batch
 # GCC took 252 s against 185 s for the four apart (it slows down as a unit's fixed-size Eigen
 # instantiations pile up), and apart they keep both cores busy at the start of the build.

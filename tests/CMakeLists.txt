@@ -32,8 +32,6 @@ endif()
 # add_dependencies would hold every test object back until the command line is linked, leaving a
 # core idle for minutes in the sanitizer build). A file-level link dependency: Ninja builds it.
 set_property(TARGET frictionlab_tests APPEND PROPERTY LINK_DEPENDS $<TARGET_FILE:frictionlab_cli>)
-# clang, the presets' compiler, also builds the libFuzzer targets below.
-find_program(FRICTIONLAB_CLANGXX NAMES clang++-14 clang++)
 # The tests run the library's own copy of every inline function and template it emits. Such a
 # function, emitted by both the tests and the library, is one COMDAT group at link time and the
 # linker keeps the first copy it reads; the test objects come first on a link line, so the library
@@ -108,44 +106,22 @@ add_test(NAME rt_headers_standalone
          COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target frictionlab_rt_headers_standalone)
 set_tests_properties(rt_headers_standalone PROPERTIES LABELS "integration;packaging" COST 40)
 
-# A libFuzzer target for the CSV reader, with Debian's clang when it is installed (tests/fuzz/).
-if(FRICTIONLAB_CLANGXX)
-  find_program(FRICTIONLAB_CCACHE ccache)
-  if(NOT FRICTIONLAB_CCACHE)
-    set(FRICTIONLAB_CCACHE "")
-  endif()
-  set(fuzz_csv ${CMAKE_CURRENT_BINARY_DIR}/fuzz_csv)
-  add_custom_command(OUTPUT ${fuzz_csv}
-    COMMAND ${FRICTIONLAB_CCACHE} ${FRICTIONLAB_CLANGXX} -std=c++20 -g -O1 -fsanitize=fuzzer,address,undefined
-            -fno-sanitize-recover=undefined -I${PROJECT_SOURCE_DIR}/include
-            ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_csv.cpp ${PROJECT_SOURCE_DIR}/src/io/csv.cpp -o ${fuzz_csv}
-    DEPENDS fuzz/fuzz_csv.cpp ${PROJECT_SOURCE_DIR}/src/io/csv.cpp ${PROJECT_SOURCE_DIR}/include/frictionlab/io/csv.hpp
-    COMMENT "libFuzzer target fuzz_csv (clang)")
-  add_custom_target(fuzz_csv_target ALL DEPENDS ${fuzz_csv})
-  add_test(NAME fuzz_csv COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run.sh ${fuzz_csv}
-           ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/csv_corpus ${CMAKE_CURRENT_BINARY_DIR}/fuzz_csv_new 20000)
-  set_tests_properties(fuzz_csv PROPERTIES LABELS fuzz TIMEOUT 120)
-  # The scenario loader (with --set) and the sweep spec: their sources (and the field code) built by
-  # clang with libFuzzer's instrumentation, ASan and UBSan (tests/fuzz/clang.sh), linked against the
-  # ordinary build of the rest; not in a sanitized build, whose libraries carry GCC's sanitizers.
-  if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
-    set(fuzz_launch "${CMAKE_CURRENT_SOURCE_DIR}/fuzz/clang.sh;compile;${FRICTIONLAB_CLANGXX}")
-    add_library(frictionlab_fuzz_parsers OBJECT ${PROJECT_SOURCE_DIR}/src/scenario/scenario.cpp
-                ${PROJECT_SOURCE_DIR}/src/core/fields.cpp ${PROJECT_SOURCE_DIR}/src/sweep/spec.cpp)
-    target_link_libraries(frictionlab_fuzz_parsers PRIVATE frictionlab_studies)
-    set_target_properties(frictionlab_fuzz_parsers PROPERTIES CXX_COMPILER_LAUNCHER "${fuzz_launch}" UNITY_BUILD OFF)
-    set(fuzz_runs_scenario 2000)
-    set(fuzz_runs_spec 1000)  # each spec loads its base scenario once per swept value: slower per input
-    foreach(fuzz scenario spec)
-      add_executable(fuzz_${fuzz} fuzz/fuzz_${fuzz}.cpp $<TARGET_OBJECTS:frictionlab_fuzz_parsers>)
-      target_link_libraries(fuzz_${fuzz} PRIVATE frictionlab_studies)
-      set_target_properties(fuzz_${fuzz} PROPERTIES CXX_COMPILER_LAUNCHER "${fuzz_launch}" UNITY_BUILD OFF
-        RULE_LAUNCH_LINK "${CMAKE_CURRENT_SOURCE_DIR}/fuzz/clang.sh link ${FRICTIONLAB_CLANGXX}")
-      add_test(NAME fuzz_${fuzz} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run.sh $<TARGET_FILE:fuzz_${fuzz}>
-               ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/${fuzz}_corpus ${CMAKE_CURRENT_BINARY_DIR}/fuzz_${fuzz}_new ${fuzz_runs_${fuzz}})
-      set_tests_properties(fuzz_${fuzz} PROPERTIES LABELS fuzz TIMEOUT 120)
-    endforeach()
-  endif()
+# libFuzzer targets for the CSV reader, the scenario loader (with --set) and the sweep spec
+# (tests/fuzz/), in the sanitized clang build only (FRICTIONLAB_BUILD_FUZZERS): they link that
+# build's library, ASan and UBSan throughout and the parsers with the fuzzer's coverage.
+if(FRICTIONLAB_BUILD_FUZZERS)
+  set(fuzz_runs_csv 20000)
+  set(fuzz_runs_scenario 2000)
+  set(fuzz_runs_spec 1000)  # each spec loads its base scenario once per swept value: slower per input
+  foreach(fuzz csv scenario spec)
+    add_executable(fuzz_${fuzz} fuzz/fuzz_${fuzz}.cpp)
+    target_link_libraries(fuzz_${fuzz} PRIVATE $<IF:$<STREQUAL:${fuzz},csv>,frictionlab_io,frictionlab_studies>)
+    target_compile_options(fuzz_${fuzz} PRIVATE -fsanitize=fuzzer-no-link)
+    target_link_options(fuzz_${fuzz} PRIVATE -fsanitize=fuzzer)
+    add_test(NAME fuzz_${fuzz} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run.sh $<TARGET_FILE:fuzz_${fuzz}>
+             ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/${fuzz}_corpus ${CMAKE_CURRENT_BINARY_DIR}/fuzz_${fuzz}_new ${fuzz_runs_${fuzz}})
+    set_tests_properties(fuzz_${fuzz} PROPERTIES LABELS fuzz TIMEOUT 120)
+  endforeach()
 endif()
 
 frictionlab_tests_claim_a_core()  # cmake/test_resources.cmake

@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: MIT
-// libFuzzer target for the CSV reader (io/csv.hpp), built with Debian's clang when it is found
+// libFuzzer target for the CSV reader (io/csv.hpp), built in the sanitized clang build
 // (tests/CMakeLists.txt). Checks, for any input: the reader either returns records or throws
 // CsvError (nothing else, no crash, no sanitizer report); every field respects the limits; and
 // records written back in RFC 4180 form (every field quoted) read back identical.
 //
-// Short run (ctest fuzz_csv): tests/fuzz/run.sh. Long run, from the build folder:
+// Short run (ctest fuzz_csv): tests/fuzz/run.sh. Long run, from build/sanitize:
 //   mkdir -p fuzz-new && tests/fuzz_csv -max_len=4096 -max_total_time=3600 fuzz-new ../../tests/fuzz/csv_corpus
 // (new interesting inputs land in fuzz-new; copy the ones worth keeping into csv_corpus).
 #include <cstddef>

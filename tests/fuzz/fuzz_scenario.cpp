@@ -8,9 +8,9 @@
 // where a field documents "no limit", and loading the same input again gives the same parameters.
 // Nothing is run (runs are the property suite's job).
 //
-// Built from the instrumented scenario loader and field code, linked against the ordinary build of
-// the rest (tests/CMakeLists.txt, tests/fuzz/clang.sh). Short run: ctest -R fuzz_scenario. Long run,
-// from the build folder:
+// Built in the sanitized build (tests/CMakeLists.txt, FRICTIONLAB_BUILD_FUZZERS): that build's
+// library, with the fuzzer's coverage on the parsers. Short run: ctest -R fuzz_scenario. Long run,
+// from build/sanitize:
 //   mkdir -p fuzz-new && tests/fuzz_scenario -max_len=4096 -timeout=10 -max_total_time=3600 fuzz-new ../../tests/fuzz/scenario_corpus
 #include <cmath>
 #include <cstddef>

@@ -7,7 +7,7 @@
 // Scenario files named relative to the spec resolve against a folder that does not exist, so the
 // target reads no files of the tree (absolute paths still read what they name: regular files only).
 //
-// Short run: ctest -R fuzz_spec. Long run, from the build folder:
+// Short run: ctest -R fuzz_spec. Long run, from build/sanitize:
 //   mkdir -p fuzz-new && tests/fuzz_spec -max_len=4096 -timeout=10 -max_total_time=3600 fuzz-new ../../tests/fuzz/spec_corpus
 #include <cmath>
 #include <cstddef>

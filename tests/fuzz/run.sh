@@ -4,7 +4,6 @@
 # a scratch folder (never in the source tree). Usage: run.sh FUZZER CORPUS SCRATCH RUNS
 set -eu
 fuzzer=$1 corpus=$2 scratch=$3 runs=$4
-if [ -n "${FRICTIONLAB_SANITIZED:-}" ]; then runs=$((runs / 10)); fi
 rm -rf "$scratch"
 mkdir -p "$scratch"
 exec "$fuzzer" -seed=1 -runs="$runs" -max_len=4096 -timeout=10 -rss_limit_mb=1024 -print_final_stats=1 \
