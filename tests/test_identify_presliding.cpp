@@ -3,8 +3,10 @@
 // standard errors over many seeds, identifiability verdicts with reasons, experiment design.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -180,8 +182,11 @@ TEST(PreslidingFit, NoiseFreeLogsGiveTheParametersBack) {
 
 // Over many seeds the reported ±2σ holds the truth about 95 % of the time, and the predicted
 // standard errors match the spread of the fits. (GMS with a 1 nm encoder: with 5 nm the rounding
-// error biases it, see QuantisationBiasIsRevealedByTheMonteCarloCheck.)
+// error biases it, see QuantisationBiasIsRevealedByTheMonteCarloCheck.) The bands follow each
+// statistic's standard deviation for the number of runs: 400, or 100 under the sanitizers
+// (FRICTIONLAB_SANITIZED), where each fit costs about three times as much.
 TEST(PreslidingFit, ReportedStandardErrorsCoverTheTruthOverManySeeds) {
+  const int runs = std::getenv("FRICTIONLAB_SANITIZED") ? 100 : 400;
   struct Case {
     const char* name;
     friction::Model model;
@@ -194,7 +199,7 @@ TEST(PreslidingFit, ReportedStandardErrorsCoverTheTruthOverManySeeds) {
     DesignOptions o;
     o.noise = lab_sensor();
     o.noise.position_resolution = c.encoder;
-    o.monte_carlo_runs = 400;
+    o.monte_carlo_runs = runs;
     o.seed = 20240611;
     const auto design = design_experiments(c.model, {c.experiment}, o);
     const auto& r = design.ranked.front();
@@ -202,13 +207,17 @@ TEST(PreslidingFit, ReportedStandardErrorsCoverTheTruthOverManySeeds) {
     ASSERT_EQ(r.failed_runs, 0) << c.name;
     for (std::size_t j = 0; j < r.prediction.parameters.size(); ++j) {
       const auto& p = r.prediction.parameters[j];
-      // 400 runs: a binomial 95.4 % has sd 1.05 %; the band is about ±3 sd.
-      EXPECT_GT(r.coverage_2sigma[j], 0.92) << c.name << " " << p.name;
-      EXPECT_LT(r.coverage_2sigma[j], 0.99) << c.name << " " << p.name;
-      // The spread of 400 fits estimates an sd to ±3.5 %; the band is ±20 %.
-      EXPECT_NEAR(r.empirical_std[j] / p.std_error, 1.0, 0.2) << c.name << " " << p.name;
-      // The mean of 400 fits has sd 0.05 of the spread; the band is 6 of those.
-      EXPECT_LT(std::fabs(r.mean_bias[j]), 0.3 * r.empirical_std[j]) << c.name << " " << p.name;
+      // A binomial 95.4 % over n runs has sd sqrt(0.954 · 0.046 / n) (1.05 % for 400); the band
+      // is ±3.5 sd (0.917 to 0.991 for 400).
+      const double coverage_sd = std::sqrt(0.954 * 0.046 / runs);
+      EXPECT_GT(r.coverage_2sigma[j], 0.954 - 3.5 * coverage_sd) << c.name << " " << p.name;
+      EXPECT_LT(r.coverage_2sigma[j], 0.954 + 3.5 * coverage_sd) << c.name << " " << p.name;
+      // The spread of n fits estimates an sd to 1/sqrt(2n) (3.5 % for 400); the band is ±20 %
+      // or 3 of those.
+      EXPECT_NEAR(r.empirical_std[j] / p.std_error, 1.0, std::max(0.2, 3 / std::sqrt(2.0 * runs)))
+          << c.name << " " << p.name;
+      // The mean of n fits has sd 1/sqrt(n) of the spread (0.05 for 400); the band is 6 of those.
+      EXPECT_LT(std::fabs(r.mean_bias[j]), 6 / std::sqrt(double(runs)) * r.empirical_std[j]) << c.name << " " << p.name;
     }
   }
 }

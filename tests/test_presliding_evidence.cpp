@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <vector>
 
 #include "support/compare.hpp"
@@ -248,6 +249,8 @@ TEST(PreslidingConvergence, GmsExactSchemeConvergesToTheEventLocatedReference) {
 // measures: the friction force at its first maximum (the break-away peak), and the applied
 // force when the mass leaves the presliding range, x > 2 Fs/σ0 = 30 µm (gross sliding begins;
 // Ruderman 2016: "the maximal actuation force at which a sticking system begins to slide").
+// Under the sanitizers (FRICTIONLAB_SANITIZED) without the slowest ramp, 0.01 N/s: its 150 s to
+// the peak at 1 kHz are a third of the test's 439 000 samples; the trend checks then start at 0.1 N/s.
 TEST(PreslidingEvidence, BreakAwayForceOfTheClassicLuGreSetUnderForceRamps) {
   struct Row {
     double rate = 0, peak = 0, t_peak = 0, applied_at_slide = std::nan(""), x_at_peak = 0;
@@ -268,7 +271,9 @@ TEST(PreslidingEvidence, BreakAwayForceOfTheClassicLuGreSetUnderForceRamps) {
     return r;
   };
   std::vector<Row> rows;
-  for (double rate : {0.01, 0.1, 1.0, 10.0, 100.0, 1000.0}) {
+  std::vector<double> rates{0.01, 0.1, 1.0, 10.0, 100.0, 1000.0};
+  if (std::getenv("FRICTIONLAB_SANITIZED")) rates.erase(rates.begin());
+  for (double rate : rates) {
     plant::FrictionRigParams p;
     p.force_rate = rate;
     p.friction.kind = friction::Kind::kLuGre;
