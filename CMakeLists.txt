@@ -74,22 +74,11 @@ endif()
 include(cmake/test_resources.cmake)
 if(FRICTIONLAB_BUILD_TESTS)
   enable_testing()
-  add_subdirectory(tests)
 endif()
 
-# LinuxCNC HAL components (docs/linuxcnc.md), when linuxcnc-uspace-dev is installed.
-if(NOT FRICTIONLAB_RT_ONLY)
-  add_subdirectory(linuxcnc)
-endif()
-
-if(FRICTIONLAB_BUILD_BENCHMARKS)
-  add_subdirectory(bench)
-endif()
-
-if(FRICTIONLAB_BUILD_EXAMPLES)
-  add_subdirectory(examples)
-endif()
-
+# Ninja (1.11) starts the ready jobs in the order the build file lists them, which follows the
+# order below: the Python module's one long translation unit comes before the test and benchmark
+# sources, so that the many short ones fill the end of the build instead of it running alone.
 # The Python package (python/, docs/python.md): on by default when pybind11 and Debian's
 # interpreter are found. A different python3 may come first on PATH: name Debian's explicitly.
 if(FRICTIONLAB_BUILD_APPS)
@@ -109,6 +98,23 @@ if(FRICTIONLAB_BUILD_APPS)
   if(FRICTIONLAB_BUILD_PYTHON)
     add_subdirectory(python)
   endif()
+endif()
+
+if(FRICTIONLAB_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()
+
+# LinuxCNC HAL components (docs/linuxcnc.md), when linuxcnc-uspace-dev is installed.
+if(NOT FRICTIONLAB_RT_ONLY)
+  add_subdirectory(linuxcnc)
+endif()
+
+if(FRICTIONLAB_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+
+if(FRICTIONLAB_BUILD_EXAMPLES)
+  add_subdirectory(examples)
 endif()
 
 # Targets compiled without optimisation: the sanitizer stage (CMakePresets.json) lists those that

@@ -10,24 +10,35 @@ target_include_directories(frictionlab_test_support PUBLIC ${CMAKE_CURRENT_SOURC
 target_link_libraries(frictionlab_test_support PUBLIC frictionlab::frictionlab frictionlab_studies GTest::gtest)
 target_compile_definitions(frictionlab_test_support PRIVATE FRICTIONLAB_CLI="$<TARGET_FILE:frictionlab_cli>")  # test_support::cli
 
-file(GLOB FRICTIONLAB_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
-# The slowest test files to compile (every filter size against its references) each on its own, so that
-# the other core compiles the rest meanwhile.
-set_source_files_properties(test_estimate_kalman.cpp test_estimate_kalman_bucy.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
-add_executable(frictionlab_tests ${FRICTIONLAB_TEST_SOURCES})
-target_link_libraries(frictionlab_tests PRIVATE frictionlab_test_support frictionlab_warnings)
+# What every test source is compiled with.
+add_library(frictionlab_test_flags INTERFACE)
+target_link_libraries(frictionlab_test_flags INTERFACE frictionlab_test_support frictionlab_warnings)
 if(FRICTIONLAB_EIGEN_NO_MALLOC)
-  target_compile_definitions(frictionlab_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+  target_compile_definitions(frictionlab_test_flags INTERFACE EIGEN_RUNTIME_NO_MALLOC)
 endif()
-target_compile_definitions(frictionlab_tests PRIVATE FRICTIONLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(frictionlab_test_flags INTERFACE FRICTIONLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The LinuxCNC components' period logic (linuxcnc/src), without HAL.
-target_include_directories(frictionlab_tests PRIVATE ${PROJECT_SOURCE_DIR}/linuxcnc/src ${PROJECT_SOURCE_DIR}/linuxcnc/tests)
+target_include_directories(frictionlab_test_flags INTERFACE ${PROJECT_SOURCE_DIR}/linuxcnc/src ${PROJECT_SOURCE_DIR}/linuxcnc/tests)
 # The command line end to end (test_cli*, test_hardening_io, test_stream, test_sweep): exit codes, outputs,
 # nothing written on bad input, hostile paths, the sweep verb with threads, shards, MPI and kills.
-target_compile_definitions(frictionlab_tests PRIVATE FRICTIONLAB_CLI="$<TARGET_FILE:frictionlab_cli>")
+target_compile_definitions(frictionlab_test_flags INTERFACE FRICTIONLAB_CLI="$<TARGET_FILE:frictionlab_cli>")
 if(FRICTIONLAB_SWEEP_MPI AND MPIEXEC_EXECUTABLE)
-  target_compile_definitions(frictionlab_tests PRIVATE FRICTIONLAB_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  target_compile_definitions(frictionlab_test_flags INTERFACE FRICTIONLAB_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 endif()
+
+# The slowest test files to compile (every filter size against its references), each on its own
+# and in a target of their own: Ninja starts ready jobs in the build file's order, and a target's
+# unity batches come before its other sources there, so as sources of frictionlab_tests these two
+# were the build's last jobs, one core idle while the longer ran (14 s of the sanitizer build).
+add_library(frictionlab_tests_kalman OBJECT test_estimate_kalman.cpp test_estimate_kalman_bucy.cpp)
+set_target_properties(frictionlab_tests_kalman PROPERTIES UNITY_BUILD OFF)
+target_link_libraries(frictionlab_tests_kalman PRIVATE frictionlab_test_flags)
+
+file(GLOB FRICTIONLAB_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+list(REMOVE_ITEM FRICTIONLAB_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_estimate_kalman.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/test_estimate_kalman_bucy.cpp)
+add_executable(frictionlab_tests ${FRICTIONLAB_TEST_SOURCES})
+target_link_libraries(frictionlab_tests PRIVATE frictionlab_tests_kalman frictionlab_test_flags)
 # The tests run the command line, so linking them needs it built; compiling them does not (an
 # add_dependencies would hold every test object back until the command line is linked, leaving a
 # core idle for minutes in the sanitizer build). A file-level link dependency: Ninja builds it.
