@@ -46,8 +46,13 @@ endif()
 # libFuzzer targets (tests/fuzz): in a clang build with AddressSanitizer (the sanitize preset),
 # where the whole library already carries ASan and UBSan; the parsers they fuzz get libFuzzer's
 # coverage instrumentation there (src/CMakeLists.txt) and nothing is compiled a second time.
+# FRICTIONLAB_ASAN: the build carries AddressSanitizer (python/CMakeLists.txt reads it too).
+set(FRICTIONLAB_ASAN OFF)
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=[^ ]*address")
+  set(FRICTIONLAB_ASAN ON)
+endif()
 set(FRICTIONLAB_FUZZ_DEFAULT OFF)
-if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang" AND CMAKE_CXX_FLAGS MATCHES "-fsanitize=[^ ]*address")
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang" AND FRICTIONLAB_ASAN)
   set(FRICTIONLAB_FUZZ_DEFAULT ON)
 endif()
 option(FRICTIONLAB_BUILD_FUZZERS "Build the libFuzzer targets (needs clang and -fsanitize=address in CMAKE_CXX_FLAGS)"

@@ -43,7 +43,7 @@ install(FILES ${FRICTIONLAB_PY_FILES} DESTINATION ${FRICTIONLAB_PYTHON_SITE}/fri
 # at start-up: without it the first C++ exception aborts, google/sanitizers#934), and leak
 # detection off (CPython keeps its interned objects until exit by design).
 set(pytest_sanitizer_env "")
-if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=[^ ]*address")
+if(FRICTIONLAB_ASAN)
   separate_arguments(frictionlab_san_link NATIVE_COMMAND "${CMAKE_SHARED_LINKER_FLAGS}")
   target_link_options(frictionlab_python PRIVATE ${frictionlab_san_link})
   set(frictionlab_preload "")

@@ -30,13 +30,13 @@ endif()
 # and in a target of their own: Ninja starts ready jobs in the build file's order, and a target's
 # unity batches come before its other sources there, so as sources of frictionlab_tests these two
 # were the build's last jobs, one core idle while the longer ran (14 s of the sanitizer build).
-add_library(frictionlab_tests_kalman OBJECT test_estimate_kalman.cpp test_estimate_kalman_bucy.cpp)
+set(kalman_test_sources test_estimate_kalman.cpp test_estimate_kalman_bucy.cpp)
+add_library(frictionlab_tests_kalman OBJECT ${kalman_test_sources})
 set_target_properties(frictionlab_tests_kalman PROPERTIES UNITY_BUILD OFF)
 target_link_libraries(frictionlab_tests_kalman PRIVATE frictionlab_test_flags)
 
-file(GLOB FRICTIONLAB_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
-list(REMOVE_ITEM FRICTIONLAB_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_estimate_kalman.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/test_estimate_kalman_bucy.cpp)
+file(GLOB FRICTIONLAB_TEST_SOURCES RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+list(REMOVE_ITEM FRICTIONLAB_TEST_SOURCES ${kalman_test_sources})
 add_executable(frictionlab_tests ${FRICTIONLAB_TEST_SOURCES})
 target_link_libraries(frictionlab_tests PRIVATE frictionlab_tests_kalman frictionlab_test_flags)
 # The tests run the command line, so linking them needs it built; compiling them does not (an
